@@ -1,8 +1,9 @@
 """Score table of the discrepancy workflow on synthetic rig data with hidden effects (issue 5).
 
-A single effect counts as found when it is named and the systematic gap (the residual RMS
-above the white-noise floor, which no model can remove) shrinks by ≥ 80 % or what is left
-is below the resolution of the noise estimate; the raw NRMSE shrink is printed as well.
+A single effect counts as found when it is named and the gap (the NRMSE of the model error,
+search.nrmse: sensor bias/drift and the white-noise floor, which no model can remove, taken
+out) shrinks by ≥ 80 % or what is left is below the resolution of the noise estimate; the
+raw NRMSE shrink (noise left in) is printed as well.
 Every library effect × N seeds at random magnitudes in its physical range, negative
 controls (white and coloured noise), pairs, and out-of-library effects (sensor delay, low-pass), for
 both rig kinds. Data come from the Exudyn rig, the workflow fits the fast rig (see
@@ -30,7 +31,7 @@ import pandas as pd
 
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import load_experiment
-from panto_doe.discrepancy.search import noise_resolution, systematic
+from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
     OUT_OF_LIBRARY,
     Scenario,
@@ -55,6 +56,13 @@ PAIRS = {
         ("preload", "friction"),
     ],
 }
+LINE_PAIRS = [
+    ("aero_uplift", "head_friction"),
+    ("catenary_damping", "dropper_stiffness"),
+    ("aero_uplift", "contact_wire_mass_variation"),
+    ("head_friction", "catenary_damping"),
+    ("dropper_stiffness", "aero_uplift"),
+]
 #: Effects a quasi-static force–displacement test cannot see (damping forces ∝ ż, ż|ż| at
 #: mm/s are far below the force noise): expected verdict nothing_missing, a free decay
 #: is the measurement that shows them.
@@ -62,7 +70,7 @@ NOT_IDENTIFIABLE = {"force_displacement": ("viscous_damping", "quadratic_damping
 
 
 def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
-    """Line tests: every line-library effect × seeds, and white-noise controls."""
+    """Line tests: every line-library effect × seeds, white-noise controls and pairs."""
     out = []
     for i, eff in enumerate(effects_for("line_test")):
         for s in range(n_seeds):
@@ -71,6 +79,9 @@ def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
             )
     for s in range(n_seeds):
         out.append(("control", "white", Scenario("line_test", seed=3900 + s)))
+    for s in range(n_seeds):
+        a, b = LINE_PAIRS[s % len(LINE_PAIRS)]
+        out.append(("pair", f"{a}+{b}", Scenario("line_test", (a, b), seed=3800 + s)))
     return out
 
 
@@ -91,7 +102,7 @@ def scenarios(kind: str, n_seeds: int) -> list[tuple[str, str, Scenario]]:
             ("control", "coloured", Scenario(kind, coloured_noise=True, seed=base_seed + 950 + s))
         )
     pairs = PAIRS[kind]
-    for s in range(max(n_seeds, len(pairs))):
+    for s in range(max(2 * n_seeds, len(pairs))):
         a, b = pairs[s % len(pairs)]
         out.append(("pair", f"{a}+{b}", Scenario(kind, (a, b), seed=base_seed + 800 + s)))
     for s in range(n_seeds):
@@ -119,18 +130,16 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
     chosen = outcome.chosen if outcome.verdict == "explained" else None
     named = chosen.name if chosen else None
     gap_after = chosen.gap_after if chosen else outcome.gap_before
-    shrink = 1.0 - gap_after / outcome.gap_before
     after = chosen.result if chosen else outcome.null
-    sys_shrink = 1.0 - systematic(case.problem, after) / max(
-        systematic(case.problem, outcome.null), 1e-300
-    )
+    shrink = 1.0 - gap_after / max(outcome.gap_before, 1e-300)
+    raw_shrink = 1.0 - raw_nrmse(case.problem, after) / raw_nrmse(case.problem, outcome.null)
     if group == "single" and label in NOT_IDENTIFIABLE.get(scenario.kind, ()):
         ok = outcome.verdict == "nothing_missing"
     elif group == "single":
         resolved = systematic(case.problem, after) <= noise_resolution(case.problem.y.size) * float(
             np.sqrt(np.mean(case.problem.sigma**2))
         )
-        ok = named == label and (sys_shrink >= 0.8 or resolved)
+        ok = named == label and (shrink >= 0.8 or resolved)
     elif group == "control":
         ok = outcome.verdict == "nothing_missing"
     elif group == "pair":
@@ -152,7 +161,7 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         "gap_before": outcome.gap_before,
         "gap_after": gap_after,
         "shrink": shrink,
-        "sys_shrink": sys_shrink,
+        "raw_shrink": raw_shrink,
         "wall_s": time.time() - t0,
     }
 
@@ -165,7 +174,7 @@ def summarise(rows: pd.DataFrame) -> pd.DataFrame:
             "n": g.size(),
             "success_%": 100 * g["ok"].mean(),
             "median_shrink_%": 100 * g["shrink"].median(),
-            "median_sys_shrink_%": 100 * g["sys_shrink"].median(),
+            "median_raw_shrink_%": 100 * g["raw_shrink"].median(),
             "verdicts": g["verdict"].agg(
                 lambda v: ", ".join(f"{k}:{n}" for k, n in v.value_counts().items())
             ),
@@ -212,7 +221,7 @@ def main() -> None:
             print(
                 f"{row['kind']:18s} {row['group']:15s} {row['label']:40s} seed {row['seed']}: "
                 f"{row['verdict']:15s} named={row['named']} ok={row['ok']} "
-                f"shrink={row['shrink']:.2f} sys_shrink={row['sys_shrink']:.2f} "
+                f"shrink={row['shrink']:.2f} raw_shrink={row['raw_shrink']:.2f} "
                 f"({row['wall_s']:.1f} s)",
                 flush=True,
             )

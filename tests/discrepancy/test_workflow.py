@@ -50,6 +50,8 @@ def test_end_stop_named_outputs_written_and_corrected_model_runs_in_exudyn(tmp_p
         "gap_metric",
         "gap_before",
         "gap_after",
+        "gap_before_raw",
+        "gap_after_raw",
         "candidates",
     } <= set(doc)
     # the corrected model is a parameter set: load it, run the Exudyn rig, close the gap
@@ -63,9 +65,9 @@ def test_end_stop_named_outputs_written_and_corrected_model_runs_in_exudyn(tmp_p
     measured = table["force_N"].to_numpy()
     nrmse = np.sqrt(np.mean((force - measured) ** 2)) / np.ptp(measured)
     # Exudyn reads the noisy displacement directly (the fit smooths it): K_B·σ_z adds
-    # ≈ 0.3 % of the range, so the bound is the fast model's gap + 0.5 % of the range
-    assert nrmse < summary["gap_after"] + 0.005
-    assert nrmse < 0.2 * summary["gap_before"]
+    # ≈ 0.3 % of the range, so the bound is the fast model's raw gap + 0.5 % of the range
+    assert nrmse < summary["gap_after_raw"] + 0.005
+    assert nrmse < 0.2 * summary["gap_before_raw"]
 
 
 @pytest.mark.slow

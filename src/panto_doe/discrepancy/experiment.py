@@ -72,10 +72,11 @@ _TOP_KEYS = {
 
 @dataclass(frozen=True)
 class SensorPrior:
-    """Accuracy of the sensor as fractions of the measured range (priors of the nuisance).
+    """Accuracy of the sensor as fractions of the measured range (bounds of the nuisance).
 
-    A measured channel y is modelled as model + b + d·(t − t̄)/T + noise, with b ~ N(0, (β R)²)
-    and d ~ N(0, (δ R)²), R the range of y: β = ``bias_fraction``, δ = ``drift_fraction``.
+    A measured channel y is modelled as model + b + d·(t − t̄)/T + noise, with |b| ≤ β R and
+    |d| ≤ δ R, R the range of y: β = ``bias_fraction``, δ = ``drift_fraction`` — maximum
+    permissible errors, as a calibration certificate states them (a uniform prior).
     Default 1 % each (assumed: accuracy class of common displacement and load sensors).
     """
 

@@ -1,10 +1,13 @@
 """Output-error least squares with sensor nuisance, noise level and effective sample size.
 
 Measurement model of one channel c: ``y = model(θ) + b_c + d_c τ + e``, τ = (t − t̄)/T ∈
-[−½, ½]; the sensor bias b_c and drift d_c have Gaussian priors of standard deviation
-``bias_fraction · R_c`` and ``drift_fraction · R_c`` (R_c = range of y_c). They enter
-linearly and are solved in closed form for every θ (variable projection with a ridge
-prior), so every model — "nothing missing" and each candidate — carries the same nuisance.
+[−½, ½]; the sensor bias b_c and drift d_c are bounded by the declared accuracy,
+``|b_c| ≤ bias_fraction · R_c`` and ``|d_c| ≤ drift_fraction · R_c`` (R_c = range of y_c):
+an accuracy is a maximum permissible error, so the prior is uniform inside the bounds. They
+enter linearly and are solved exactly for every θ (variable projection, a two-variable
+box-constrained least squares per channel), so every model — "nothing missing" and each
+candidate — carries the same nuisance, and none can hide more than the sensor's stated error
+in it.
 
 Output-error residuals are strongly autocorrelated; the evidence is counted in effective
 samples, ``n_eff = n / τ_int`` with τ_int from Geyer's initial positive sequence of the
@@ -109,12 +112,34 @@ class FitResult:
         return float(np.sqrt(np.mean(self.residual**2)))
 
 
+def _box_lsq(a: np.ndarray, r: np.ndarray, bound: np.ndarray) -> np.ndarray:
+    """argmin ‖r − a c‖² subject to |c_j| ≤ bound_j, for two columns (exact).
+
+    The unconstrained solution when it is inside the box; otherwise the optimum lies on an
+    edge: each coefficient fixed at each bound, the other solved and clipped.
+    """
+    coef = np.linalg.lstsq(a, r, rcond=None)[0]
+    if np.all(np.abs(coef) <= bound):
+        return coef
+    best, best_cost = None, np.inf
+    for j in (0, 1):
+        o = 1 - j
+        for sign in (-1.0, 1.0):
+            c = np.empty(2)
+            c[j] = sign * bound[j]
+            rest = r - a[:, j] * c[j]
+            c[o] = np.clip(a[:, o] @ rest / max(a[:, o] @ a[:, o], 1e-300), -bound[o], bound[o])
+            cost = float(np.sum((r - a @ c) ** 2))
+            if cost < best_cost:
+                best, best_cost = c, cost
+    return best
+
+
 def _project(problem: Problem, r: np.ndarray, mask: np.ndarray):
-    """Remove bias and drift per channel (ridge prior); residual, prior terms, estimates."""
+    """Remove bias and drift per channel within the sensor bounds; residual and estimates."""
     out = np.empty_like(r)
-    prior_terms = []
     estimates = {}
-    for i, c in enumerate(np.unique(problem.channel)):
+    for c in np.unique(problem.channel):
         idx = np.flatnonzero((problem.channel == c) & mask)
         all_idx = np.flatnonzero(problem.channel == c)
         t_c = problem.t[all_idx]
@@ -122,16 +147,12 @@ def _project(problem: Problem, r: np.ndarray, mask: np.ndarray):
         tau = (problem.t[idx] - t_c.mean()) / span
         a = np.column_stack([np.ones(idx.size), tau])
         rng = max(np.ptp(problem.y[all_idx]), 1e-12)
-        sig = problem.sigma[i]
-        prior = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
-        lhs = a.T @ a / sig**2 + np.diag(1.0 / prior**2)
-        coef = np.linalg.solve(lhs, a.T @ r[idx] / sig**2)
-        out[idx] = r[idx] - a @ coef
+        bound = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
+        coef = _box_lsq(a, r[idx], bound)
         tau_all = (t_c - t_c.mean()) / span
-        out[all_idx[~mask[all_idx]]] = (r[all_idx] - coef[0] - coef[1] * tau_all)[~mask[all_idx]]
-        prior_terms.append(sig * coef / prior)
+        out[all_idx] = r[all_idx] - coef[0] - coef[1] * tau_all
         estimates[int(c)] = (float(coef[0]), float(coef[1]))
-    return out, np.concatenate(prior_terms), estimates
+    return out, estimates
 
 
 def _residual_vector(problem, values, mask):
@@ -139,8 +160,8 @@ def _residual_vector(problem, values, mask):
     if not np.all(np.isfinite(pred)):
         return None
     raw = problem.y - pred
-    r, prior, est = _project(problem, raw, mask)
-    return r, prior, est, raw
+    r, est = _project(problem, raw, mask)
+    return r, est, raw
 
 
 def evaluate(
@@ -152,9 +173,9 @@ def evaluate(
     if out is None:
         res = np.full(int(mask.sum()), np.inf)
         return FitResult(dict(values), np.inf, int(mask.sum()), 1.0, k, res, {})
-    r, prior, est, raw = out
+    r, est, raw = out
     res = r[mask]
-    rss = float(np.sum(res**2) + np.sum(prior**2))
+    rss = float(np.sum(res**2))
     n_eff = sum(
         effective_sample_size(r[mask & (problem.channel == c)]) for c in np.unique(problem.channel)
     )
@@ -194,9 +215,8 @@ def fit(
         vals = dict(zip(names, u * scale, strict=True))
         out = _residual_vector(problem, vals, mask)
         if out is None:
-            return np.full(int(mask.sum()) + 2 * problem.sigma.size, 1e6)
-        r, prior, _, _ = out
-        return np.concatenate([r[mask] / sig_of[mask], prior / np.repeat(problem.sigma, 2)])
+            return np.full(int(mask.sum()), 1e6)
+        return out[0][mask] / sig_of[mask]
 
     def solve(u0, budget):
         return least_squares(

@@ -119,7 +119,9 @@ table{{border-collapse:collapse}}img{{max-width:100%}}</style></head><body>
 <b>{html.escape(str(summary["named_effect"]))}</b>
 ({html.escape(str(summary.get("category")))}); fitted
 {html.escape(json.dumps(summary["fitted"]))}</p>
-<p>Gap (NRMSE) before {_fmt(summary["gap_before"])}, after {_fmt(summary["gap_after"])};
+<p>Gap (NRMSE of the model error, white noise and sensor error removed) before
+{_fmt(summary["gap_before"])}, after {_fmt(summary["gap_after"])}; raw NRMSE before
+{_fmt(summary["gap_before_raw"])}, after {_fmt(summary["gap_after_raw"])};
 systematic gap closed {_fmt(summary.get("systematic_closure"))};
 margins: ΔBIC ≤ −{summary["margins"]["delta_bic"]:g},
 closure ≥ {summary["margins"]["systematic_closure"]:g}.</p>

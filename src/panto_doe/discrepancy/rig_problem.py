@@ -15,10 +15,65 @@ from panto_doe.discrepancy.fitting import Problem, noise_std
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.rig import RigConditions, RigSuspension
 
+#: Savitzky–Golay windows tried for the imposed displacement, as fractions of the record.
+WINDOW_LADDER = (0.005, 0.01, 0.02, 0.05, 0.1, 0.2)
+#: The velocity window is accepted while the smoothing bias stays below half the
+#: displacement noise: mean((z − z_s)²) ≤ (1 − g² + 0.5²) σ̂_z², g² = Σc² of the window.
+MAX_VELOCITY_BIAS = 0.5
 
-def smoothing_window(n: int) -> int:
-    """Savitzky–Golay window of the imposed displacement: ≈ 2 % of the record, odd, ≥ 7."""
-    return max(7, (n // 50) | 1)
+
+def _windows(n: int) -> list[int]:
+    return sorted({max(7, int(f * n) | 1) for f in WINDOW_LADDER if max(7, int(f * n) | 1) < n})
+
+
+def _spring_slope(susp: RigSuspension, z: np.ndarray) -> np.ndarray:
+    dz = 1e-6
+    zero = np.zeros_like(z)
+    law = susp.law()
+    return (
+        suspension_force(NUMPY_MATH, z + dz, zero, law)
+        - suspension_force(NUMPY_MATH, z - dz, zero, law)
+    ) / (2 * dz)
+
+
+def _gain2(window: int) -> float:
+    """Σc² of the cubic Savitzky–Golay smoothing weights (= the central weight)."""
+    return float(np.sum(savgol_coeffs(window, 3) ** 2))
+
+
+#: Window of the displacement that enters the spring force, as a fraction of the record.
+#: The spring force amplifies a smoothing bias by the slope K(z) — K_B in the end stop —
+#: so this one stays narrow: at 2 % the cubic smoother's bias on a quasi-static drive is
+#: far below σ_z while the input noise falls by g = √Σc² ≈ 0.2. A window chosen from the
+#: data (Mallows' C_p on the displacement record) admitted biases below the resolution of
+#: the displacement record but not of the force record (K_B σ_z > σ_F): quasi-static
+#: damping cases, in which nothing identifiable is hidden, then gave 7 false alarms in 20.
+DISPLACEMENT_WINDOW_FRACTION = 0.02
+
+
+def displacement_window(n: int) -> int:
+    """Savitzky–Golay window (cubic, odd, ≥ 7) of the displacement in the spring force."""
+    return max(7, int(DISPLACEMENT_WINDOW_FRACTION * n) | 1)
+
+
+def velocity_window(displacement_m: np.ndarray) -> int:
+    """Window (cubic Savitzky–Golay) of the velocity that sets the friction sign.
+
+    The widest window of :data:`WINDOW_LADDER` whose smoothing bias is below half the
+    displacement noise: the zero-crossing time of the smoothed velocity at a reversal
+    scatters by σ_v / |z̈|, and σ_v falls as window^(−3/2), so a wide window puts the
+    friction reversal on the right sample; a fast or kinked drive keeps a narrow one.
+    """
+    z = np.asarray(displacement_m, float)
+    sigma2 = noise_std(z) ** 2
+    windows = _windows(z.size)
+    chosen = windows[0]
+    for window in windows:
+        excess = np.mean((z - savgol_filter(z, window, 3)) ** 2) - sigma2 * (1 - _gain2(window))
+        if excess > MAX_VELOCITY_BIAS**2 * sigma2:
+            break
+        chosen = window
+    return chosen
 
 
 def input_noise_force_std(susp: RigSuspension, displacement_m: np.ndarray) -> float:
@@ -27,30 +82,24 @@ def input_noise_force_std(susp: RigSuspension, displacement_m: np.ndarray) -> fl
     σ_z from fourth differences, reduced by the smoothing gain √Σc² of the Savitzky–Golay
     weights, times the RMS spring slope dF/dz of the base model along the record.
     """
-    sigma_z = noise_std(displacement_m)
-    gain = float(np.sqrt(np.sum(savgol_coeffs(smoothing_window(displacement_m.size), 3) ** 2)))
-    z = savgol_filter(displacement_m, smoothing_window(displacement_m.size), 3)
-    dz = 1e-6
-    zero = np.zeros_like(z)
-    slope = (
-        suspension_force(NUMPY_MATH, z + dz, zero, susp.law())
-        - suspension_force(NUMPY_MATH, z - dz, zero, susp.law())
-    ) / (2 * dz)
-    return float(sigma_z * gain * np.sqrt(np.mean(slope**2)))
+    window = displacement_window(displacement_m.size)
+    z = savgol_filter(displacement_m, window, 3)
+    slope = _spring_slope(susp, z)
+    return float(noise_std(displacement_m) * np.sqrt(_gain2(window) * np.mean(slope**2)))
 
 
 def imposed_motion(time_s: np.ndarray, displacement_m: np.ndarray):
-    """Smoothed imposed displacement and its first two derivatives (Savitzky–Golay).
+    """Smoothed imposed displacement and its first two derivatives (Savitzky–Golay, cubic).
 
-    Window ≈ 2 % of the record (odd, ≥ 7 samples), cubic: the measured displacement is
-    noisy and the friction sign needs a clean velocity; a quasi-static drive has no content
-    near the window's cut-off.
+    The displacement with :func:`displacement_window`, velocity and acceleration with
+    :func:`velocity_window`: the measured displacement is noisy and the friction sign needs
+    a clean velocity.
     """
-    window = smoothing_window(displacement_m.size)
     dt = float(np.median(np.diff(time_s)))
-    z = savgol_filter(displacement_m, window, 3)
-    v = savgol_filter(displacement_m, window, 3, deriv=1, delta=dt)
-    a = savgol_filter(displacement_m, window, 3, deriv=2, delta=dt)
+    z = savgol_filter(displacement_m, displacement_window(displacement_m.size), 3)
+    wv = velocity_window(displacement_m)
+    v = savgol_filter(displacement_m, wv, 3, deriv=1, delta=dt)
+    a = savgol_filter(displacement_m, wv, 3, deriv=2, delta=dt)
     return z, v, a
 
 

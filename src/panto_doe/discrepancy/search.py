@@ -85,7 +85,20 @@ class SearchOutcome:
 
 
 def nrmse(problem: Problem, result: FitResult) -> float:
-    """Gap: RMS of measured − model (no nuisance removed) over the range of the measurement."""
+    """Gap: RMS of the model error over the range of the measurement (the NRMSE of the issue).
+
+    The model error is measured − model with the sensor bias and drift removed (within the
+    declared accuracy, the same for every model); its mean square, less the white-noise
+    variance σ̂² no model can remove, estimates the mean square of (true signal − model):
+    ``√max(RSS/n − σ̂², 0) / range(y)``. The raw NRMSE (noise and sensor error left in) is
+    :func:`raw_nrmse`; it cannot fall below ≈ σ̂ / range, so its shrink measures the
+    signal-to-noise ratio of the test as much as the model.
+    """
+    return systematic(problem, result) / max(float(np.ptp(problem.y)), 1e-12)
+
+
+def raw_nrmse(problem: Problem, result: FitResult) -> float:
+    """RMS of measured − model (nothing removed) over the range of the measurement."""
     return result.raw_rms / max(float(np.ptp(problem.y)), 1e-12)
 
 
@@ -94,7 +107,7 @@ def _noise(problem: Problem) -> float:
 
 
 def systematic(problem: Problem, result: FitResult) -> float:
-    """RMS of the residual above the white-noise level, prior (bias/drift) terms included."""
+    """RMS of the residual (sensor bias and drift removed) above the white-noise level."""
     return float(np.sqrt(max(result.rss / result.n - _noise(problem) ** 2, 0.0)))
 
 

@@ -27,11 +27,18 @@ from panto_doe.discrepancy.search import (
     DELTA_BIC_MARGIN,
     MIN_SYSTEMATIC_CLOSURE,
     SearchOutcome,
+    raw_nrmse,
     search,
 )
 from panto_doe.errors import InputError
 from panto_doe.model.parameters import load_parameter_set
 
+GAP_DEFINITION = (
+    "nrmse: sqrt(max(mean(r^2) - sigma^2, 0)) / range(measured), r = measured - model with "
+    "the sensor bias and drift removed within the declared accuracy, sigma the white-noise "
+    "level estimated from the record (noise no model removes); gap_*_raw: RMS(measured - "
+    "model) / range(measured), nothing removed"
+)
 HEAD_VS_FRAME_FRICTION = (
     "A free decay of a mounted head cannot tell head-suspension friction from frame (hinge) "
     "friction: both remove energy at a constant force. A force–displacement loop of the head "
@@ -88,7 +95,7 @@ def _rig_case(exp: Experiment) -> Case:
     )
 
 
-def _candidate_rows(outcome: SearchOutcome) -> list[dict]:
+def _candidate_rows(problem: Problem, outcome: SearchOutcome) -> list[dict]:
     rows = []
     for c in sorted(
         outcome.candidates, key=lambda c: c.delta_bic if np.isfinite(c.delta_bic) else np.inf
@@ -97,6 +104,7 @@ def _candidate_rows(outcome: SearchOutcome) -> list[dict]:
             {
                 "name": c.name,
                 "gap_after": c.gap_after,
+                "gap_after_raw": raw_nrmse(problem, c.result),
                 "delta_bic": c.delta_bic if np.isfinite(c.delta_bic) else None,
                 "fitted": c.result.values,
                 "category": c.category,
@@ -227,7 +235,10 @@ def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> di
         "gap_metric": "nrmse",
         "gap_before": outcome.gap_before,
         "gap_after": chosen.gap_after if chosen else outcome.gap_before,
-        "candidates": _candidate_rows(outcome),
+        "gap_definition": GAP_DEFINITION,
+        "gap_before_raw": raw_nrmse(case.problem, outcome.null),
+        "gap_after_raw": raw_nrmse(case.problem, after),
+        "candidates": _candidate_rows(case.problem, outcome),
         "kind": exp.kind,
         "experiment": str(exp.path),
         "best_candidate": outcome.chosen.name if outcome.chosen else None,
