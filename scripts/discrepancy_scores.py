@@ -39,6 +39,7 @@ from panto_doe.discrepancy.synthetic import (
     write_line_experiment,
 )
 from panto_doe.discrepancy.workflow import diagnose
+from panto_doe.io import atomic_write_text
 
 PAIRS = {
     "free_decay": [
@@ -218,6 +219,8 @@ def main() -> None:
         for future in futures:
             row = future.result()
             rows.append(row)
+            if args.csv:  # after every case, so a long run that stops keeps what it did
+                atomic_write_text(args.csv, pd.DataFrame(rows).to_csv(index=False))
             print(
                 f"{row['kind']:18s} {row['group']:15s} {row['label']:40s} seed {row['seed']}: "
                 f"{row['verdict']:15s} named={row['named']} ok={row['ok']} "
@@ -225,10 +228,7 @@ def main() -> None:
                 f"({row['wall_s']:.1f} s)",
                 flush=True,
             )
-    table = pd.DataFrame(rows)
-    if args.csv:
-        table.to_csv(args.csv, index=False)
-    print_table(table)
+    print_table(pd.DataFrame(rows))
 
 
 def print_table(table: pd.DataFrame) -> None:
