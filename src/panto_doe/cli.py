@@ -162,7 +162,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         nargs=2,
         metavar=("FIRST", "LAST"),
-        help="[FIRST, LAST) spans evaluated (model default 5 7)",
+        help="[FIRST, LAST) spans evaluated (default: the two middle spans, 5 7 of 12)",
     )
     simulate.add_argument(
         "--time-step", type=_positive_float, metavar="S", help="solver step in s (model default)"

@@ -18,8 +18,14 @@ import numpy as np
 import pytest
 import yaml
 
+from panto_doe.cli import EXIT_OK, main
 from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.line_problem import aero_uplift_seed, line_fingerprint, line_problem
+from panto_doe.discrepancy.line_problem import (
+    aero_uplift_seed,
+    line_fingerprint,
+    line_problem,
+    spans_of_record,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "data" / "experiments" / "line_test_aero_uplift.yaml"
@@ -42,3 +48,54 @@ def test_mean_residual_is_the_hidden_aero_uplift():
     fp = line_fingerprint(exp, problem, residual)
     assert "residual_dropper_amplitude_N@200" in fp
     assert np.isfinite(fp["mean_total_slope_N_per_kmh2"])
+
+
+@pytest.mark.parametrize(
+    ("first_m", "last_m", "expected"),
+    [
+        (0.0, 240.0, {"n_spans": 4, "eval_spans": (1, 4)}),  # a whole `simulate` run
+        (0.0, 239.9, {"n_spans": 4, "eval_spans": (1, 4)}),  # last sample just short
+        (0.0, 50.0, {"n_spans": 1, "eval_spans": (0, 1)}),
+        (130.0, 300.0, {"n_spans": 5, "eval_spans": (3, 5)}),  # cropped record
+    ],
+)
+def test_spans_of_record(first_m, last_m, expected):
+    position = np.linspace(first_m, last_m, 500)
+    assert spans_of_record(position, 60.0) == expected
+
+
+@pytest.mark.slow
+def test_simulate_output_without_conditions_is_reproduced(tmp_path):
+    """A `panto-doe simulate` record and an experiment file with no conditions: the
+    conditions the record implies reproduce the run, so the base model's residual is zero."""
+    assert (
+        main(
+            [
+                "simulate",
+                "--speed",
+                "180",
+                "--spans",
+                "4",
+                "--out",
+                str(tmp_path / "sim"),
+                "--quiet",
+            ]
+        )
+        == EXIT_OK
+    )
+    exp_file = tmp_path / "line.yaml"
+    exp_file.write_text(
+        yaml.safe_dump(
+            {
+                "kind": "line_test",
+                "model": {"parameter_set": "larsson_drugge_table1"},
+                "runs": [{"data": "sim/timeseries.csv", "speed_kmh": 180}],
+            }
+        )
+    )
+    problem = line_problem(load_experiment(exp_file))
+    span = problem.base["catenary.span_length_m"]
+    assert problem.t.size > 0
+    assert np.ptp(problem.t) * 180 / 3.6 == pytest.approx(3 * span, rel=0.01)  # spans 1-4
+    # same model, same conditions, same sampling: only the CSV's 9 significant digits differ
+    assert np.max(np.abs(problem.y - problem.predict({}))) < 1e-6 * np.ptp(problem.y)

@@ -16,7 +16,8 @@ YAML), their columns and units, the test conditions and the base model::
 
 For ``line_test`` the base model is ``model: {parameter_set: NAME, overrides: {...}}`` and the
 runs are ``runs: [{data: a.csv, speed_kmh: 200}, ...]`` (or ``data`` + ``speed_kmh``), with
-optional ``conditions: {n_spans: 4, eval_spans: [1, 3]}``. Every error is an
+optional ``conditions: {n_spans: 4, eval_spans: [1, 3]}`` (default: those the record implies,
+see :func:`panto_doe.discrepancy.line_problem.spans_of_record`). Every error is an
 :class:`panto_doe.errors.InputError` naming file, field, value and what is allowed.
 """
 

@@ -2,13 +2,14 @@
 
 The base model is a parameter set plus overrides; every candidate is a dotted parameter
 path of :mod:`panto_doe.model` (effects.py). The model is run once per speed under the
-experiment's ``conditions`` (default: 4 spans, statistics window spans 1–3, the measured
-record's sampling); the simulated contact forces are aligned to the measured ones by
-position along the line. Channels: (speed, strip). A full-model run costs ≈ 1–2 s per
-speed, so each fit must converge in a few Gauss–Newton steps: it starts from a fingerprint
-seed where one exists (aerodynamic uplift: the mean-force residual against v², on which the
-uplift acts one to one, so the seed is nearly the answer) and stops as soon as a step
-changes the cost by less than ``LINE_TOL`` (far below one BIC unit), within ``LINE_MAX_NFEV``.
+experiment's ``conditions`` (default: the spans the record covers, statistics window all
+whole spans after the first, the measured record's sampling); the simulated contact forces
+are aligned to the measured ones by position along the line. Channels: (speed, strip).
+A full-model run costs ≈ 1–2 s per speed (three spans), so each fit must converge in a few
+Gauss–Newton steps: it starts from a fingerprint seed where one exists (aerodynamic uplift:
+the mean-force residual against v², on which the uplift acts one to one, so the seed is
+nearly the answer) and stops as soon as a step changes the cost by less than ``LINE_TOL``
+(far below one BIC unit), within ``LINE_MAX_NFEV``.
 
 Fingerprints: mean total force against v² (aerodynamic uplift), σ against speed, and the
 amplitude of the residual at the span and dropper wavelengths.
@@ -27,7 +28,6 @@ from panto_doe.errors import InputError
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 
 STRIPS = ("front", "rear")
-DEFAULT_CONDITIONS = {"n_spans": 3, "eval_spans": (1, 3)}
 #: Function evaluations per candidate fit (each = one full-model run per speed); with the
 #: tolerance below a converging one-parameter fit stops after two to four.
 LINE_MAX_NFEV = 12
@@ -36,31 +36,59 @@ LINE_MAX_NFEV = 12
 #: far below the naming margin of 10.
 LINE_TOL = 1e-5
 AERO_PATH = "frame.aero_uplift_coefficient_N_per_kmh2"
+#: Positions within this fraction of a span of a span boundary count as on it.
+SPAN_TOLERANCE = 0.02
 
 
-def run_conditions(exp: Experiment, speed_kmh: float, dt_s: float) -> RunConditions:
-    """Run conditions of one speed: the experiment's ``conditions`` over the defaults."""
-    values = {**DEFAULT_CONDITIONS, **exp.conditions, "speed_kmh": speed_kmh}
-    values.setdefault("output_period_s", dt_s)
+def spans_of_record(position_m: np.ndarray, span_m: float) -> dict[str, object]:
+    """Run conditions a record implies when the experiment file gives none.
+
+    ``panto-doe simulate`` writes the whole run, so the record's last position is the
+    run's length: ``n_spans`` spans. The statistics window is every whole span the record
+    covers after the first, which carries the start transient (the first span alone when
+    the run has one).
+    """
+    first = float(np.min(position_m)) / span_m
+    last = float(np.max(position_m)) / span_m
+    n_spans = max(1, int(np.ceil(last - SPAN_TOLERANCE)))
+    start = max(1, int(np.ceil(first - SPAN_TOLERANCE))) if n_spans > 1 else 0
+    return {"n_spans": n_spans, "eval_spans": (min(start, n_spans - 1), n_spans)}
+
+
+def run_conditions(exp: Experiment, index: int, span_m: float) -> RunConditions:
+    """Run conditions of one measured run: the experiment's ``conditions`` over those the
+    record implies (:func:`spans_of_record`), at the run's speed and sampling."""
+    run = exp.runs[index]
+    values = {
+        **spans_of_record(run.table["position_m"].to_numpy(), span_m),
+        **exp.conditions,
+        "speed_kmh": run.speed_kmh,
+    }
+    n = exp.conditions.get("n_spans")
+    if isinstance(n, int) and "eval_spans" not in exp.conditions:
+        values["eval_spans"] = (1, n) if n > 1 else (0, 1)
+    values.setdefault("output_period_s", float(np.median(np.diff(run.table["time_s"].to_numpy()))))
     try:
         return RunConditions.from_dict(values)
     except InputError as exc:
         raise InputError(str(exc), file=str(exp.path), field="conditions") from exc
 
 
-def _channels(exp: Experiment, span_m: float, eval_spans: tuple[int, int]):
-    """Measured samples inside the evaluation window (the first span is a start transient)."""
+def _channels(exp: Experiment, span_m: float, conditions: list[RunConditions]):
+    """Measured samples inside each run's evaluation window (the first span is a start
+    transient)."""
     t, y, ch, pos = [], [], [], []
-    for i, run in enumerate(exp.runs):
+    for i, (run, rc) in enumerate(zip(exp.runs, conditions, strict=True)):
         x = run.table["position_m"].to_numpy()
-        keep = (x >= eval_spans[0] * span_m) & (x <= eval_spans[1] * span_m)
+        lo, hi = rc.eval_spans[0] * span_m, rc.eval_spans[1] * span_m
+        keep = (x >= lo) & (x <= hi)
         if keep.sum() < 20:
             raise InputError(
                 "too few samples inside the evaluation spans",
                 file=str(exp.path),
                 field=f"runs[{i}].data",
                 value=str(run.data_path.name),
-                allowed=f"positions within {eval_spans[0] * span_m:g}–{eval_spans[1] * span_m:g} m",
+                allowed=f"positions within {lo:g}–{hi:g} m",
             )
         pos.append(x[keep])
         for j, strip in enumerate(STRIPS):
@@ -73,11 +101,9 @@ def _channels(exp: Experiment, span_m: float, eval_spans: tuple[int, int]):
 def line_problem(exp: Experiment) -> Problem:
     """Fitting problem of a line test; parameters are dotted paths of the parameter set."""
     base_params = load_parameter_set(exp.parameter_set).with_overrides(exp.overrides)
-    runs = []
-    for run in exp.runs:
-        dt = float(np.median(np.diff(run.table["time_s"].to_numpy())))
-        runs.append(run_conditions(exp, run.speed_kmh, dt))
-    t, y, ch, positions = _channels(exp, base_params.catenary.span_length_m, runs[0].eval_spans)
+    span = base_params.catenary.span_length_m
+    runs = [run_conditions(exp, i, span) for i in range(len(exp.runs))]
+    t, y, ch, positions = _channels(exp, span, runs)
 
     @lru_cache(maxsize=256)
     def simulate_all(key: tuple[tuple[str, float], ...]) -> np.ndarray:

@@ -14,6 +14,15 @@ CONFIGURATIONS = ("full", "reduced")
 ROTATION_NODES = ("RotationRxyz", "RotationEulerParameters")
 
 
+def middle_spans(n_spans: int) -> tuple[int, int]:
+    """Default statistics window of an ``n_spans`` run: the two middle spans, clear of the
+    line's ends as the seed's (spans 5–7 of 12); one span on a one-span line."""
+    if n_spans < 2:
+        return (0, 1)
+    first = (n_spans - 2) // 2
+    return (first, first + 2)
+
+
 @dataclass(frozen=True)
 class RunConditions:
     """Conditions of one run.
@@ -111,6 +120,8 @@ class RunConditions:
         kwargs = dict(values)
         if "eval_spans" in kwargs:
             kwargs["eval_spans"] = tuple(kwargs["eval_spans"])
+        elif isinstance(kwargs.get("n_spans"), int) and not isinstance(kwargs["n_spans"], bool):
+            kwargs["eval_spans"] = middle_spans(kwargs["n_spans"])
         return cls(**kwargs)
 
     def to_dict(self) -> dict[str, Any]:

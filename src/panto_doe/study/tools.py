@@ -102,7 +102,7 @@ def simulate(
         conditions["eval_spans"] = tuple(eval_spans)
     if time_step_s is not None:
         conditions["time_step_s"] = time_step_s
-    result = simulate_model(parameters, RunConditions(**conditions))
+    result = simulate_model(parameters, RunConditions.from_dict(conditions))
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     atomic_write_text(folder / TIMESERIES_FILE, result.timeseries.to_csv(index=False))
