@@ -223,7 +223,7 @@ def line_case(exp: Experiment):
         fp,
         {name: name for name in problem.base},
         max_nfev=LINE_MAX_NFEV,
-        forward_pairs=False,
+        all_pairs=False,
         n_pair_finalists=2,
         tol=LINE_TOL,
     )

@@ -10,9 +10,13 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    ``ΔBIC ≤ −10`` ("very strong", posterior odds > 150:1, Kass & Raftery 1995).
 3. Held-back segments: the record is cut into ten blocks; the candidate and the null are
    refitted on the even blocks and must predict the odd blocks better (lower RSS).
-4. Pairs are sought when the best single leaves a resolvable systematic residual (see 5):
-   every pair of library effects (line tests, where an evaluation is a full-model run: the
-   pair of the two best singles, three when the best closes less than 80 % of the gap),
+4. Pairs are sought when the best single leaves structure: a resolvable systematic
+   residual (see 5) or a residual that is not white (fewer than half its samples
+   effective) — a small second effect may hide in the sensor drift or in the first
+   effect's estimate and leave no variance excess above the noise (friction's ±F step over
+   one loading cycle is 75 % a linear drift). On the rigs every pair of library effects is
+   fitted; on line tests, where an evaluation is a full-model run, the pairs of the two
+   best singles (three when the best closes less than 80 % of the gap). Pairs are
    fitted from the singles' estimates and from the fingerprint seeds. Each partner must
    pay for itself: a pair ``a+b`` is ranked only when it beats each of its two singles by
    ΔBIC ≤ −10 (effective samples), the singles being first refitted from the pair's own
@@ -55,6 +59,9 @@ def noise_resolution(n: int) -> float:
 
 
 N_PAIR_FINALISTS = 3
+#: A residual with fewer effective samples than this share of its samples (integrated
+#: autocorrelation time > 2; white noise gives ≈ 1) still has structure to model.
+STRUCTURED_NEFF_SHARE = 0.5
 MAX_PAIR_STARTS = 40
 
 
@@ -173,7 +180,7 @@ def search(
     seeds_of,
     refit: tuple[ParamSpec, ...],
     max_nfev: int = 30,
-    forward_pairs: bool = True,
+    all_pairs: bool = True,
     n_pair_finalists: int = N_PAIR_FINALISTS,
     tol: float = 1e-8,
 ) -> SearchOutcome:
@@ -181,8 +188,8 @@ def search(
 
     ``seeds_of(effect)`` returns a list of start dicts for the effect's parameters;
     ``max_nfev`` bounds each fit and ``tol`` is its relative tolerance (fitting.fit);
-    ``forward_pairs`` allows the forward-selection pairs (line tests, where one evaluation
-    is a full-model run, switch it off).
+    ``all_pairs`` fits every pair of singles when pairs are sought, not only the finalists'
+    (rigs; line tests, where one evaluation is a full-model run, switch it off).
     """
     null_start = {p.name: problem.base[p.name] for p in refit}
     null = fit(problem, list(refit), [null_start], max_nfev=max_nfev, tol=tol)
@@ -209,9 +216,13 @@ def search(
     unresolved = systematic(problem, singles[0].result) > noise_resolution(problem.y.size) * _noise(
         problem
     )
+    # structure left: the best single's residual is not white (τ_int > 2) even when its
+    # variance excess is below what the noise estimate resolves
+    structured = singles[0].result.n_eff < STRUCTURED_NEFF_SHARE * singles[0].result.n
+    seek_pairs = unresolved or structured
     finalists = [c for c in singles[:n_final] if np.isfinite(c.delta_bic)]
-    pairs = list(itertools.combinations(finalists, 2)) if unresolved else []
-    if forward_pairs and unresolved:  # every pair: the two effects bias each other's singles
+    pairs = list(itertools.combinations(finalists, 2)) if seek_pairs else []
+    if all_pairs and seek_pairs:  # every pair: the two effects bias each other's singles
         ranked_singles = [c for c in singles if np.isfinite(c.delta_bic)]
         pairs = list(itertools.combinations(ranked_singles, 2))
     judged: list[tuple[Candidate, tuple[Candidate, Candidate]]] = []

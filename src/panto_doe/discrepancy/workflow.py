@@ -60,7 +60,7 @@ class Case:
     fingerprint: dict
     dotted: dict[str, str]
     max_nfev: int = 30
-    forward_pairs: bool = True
+    all_pairs: bool = True
     n_pair_finalists: int = 3
     tol: float = 1e-8
 
@@ -213,7 +213,7 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
         case.seeds_of,
         case.refit,
         max_nfev=case.max_nfev,
-        forward_pairs=case.forward_pairs,
+        all_pairs=case.all_pairs,
         n_pair_finalists=case.n_pair_finalists,
         tol=case.tol,
     )
