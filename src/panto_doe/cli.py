@@ -252,8 +252,9 @@ def _dispatch(args: argparse.Namespace) -> int:
         quiet,
         f"verdict {summary.get('verdict')}"
         + (f": {named}" if named else "")
-        + f"; nrmse {summary.get('gap_before', float('nan')):.4g} → "
-        f"{summary.get('gap_after', float('nan')):.4g}; results in {args.out}",
+        + f"; gap (nrmse, noise floor removed) {summary['gap_before']:.4g} → "
+        f"{summary['gap_after']:.4g}, raw nrmse {summary['gap_before_raw']:.4g} → "
+        f"{summary['gap_after_raw']:.4g}; results in {args.out}",
     )
     return EXIT_OK
 
