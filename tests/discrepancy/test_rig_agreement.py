@@ -1,9 +1,12 @@
 """The fast rig (numba, tabulated law) agrees with the Exudyn rig; the law is separable.
 
-Tolerances: the two integrators differ (Störmer–Verlet at 2·10⁻⁴ s against generalized-α
-at 5·10⁻⁵ s) and the fast rig interpolates the law on a 5 µm grid; both are second order.
-Measured differences are ≈ 1·10⁻⁵ m on 45 mm releases; the bound 3·10⁻⁵ m is 1/10 of the
-white noise of the synthetic data (0.3 % of the range) — far below what the workflow can see.
+Tolerances: the two integrators differ (Störmer–Verlet on a 5 µm table against
+generalized-α) and friction reversals and the end-stop kink make the fast one first order.
+The workflow picks the fast rig's step for the record's noise (rig_problem.fit_step_s) so
+that the RMS numerical error is σ̂/20; the bound is that target on the synthetic data's
+noise (0.3 % of the range): a candidate mimicking the error would gain < 5 BIC units.
+A bounce on the stiff top stop is timed at rig_problem.CONTACT_STEP_S; its bound is σ/10
+(the Exudyn reference itself moves by ≈ 2·10⁻⁴ of the range when its step is halved).
 """
 
 from __future__ import annotations
@@ -14,11 +17,20 @@ import numpy as np
 import pytest
 
 from panto_doe.discrepancy import rig_fast
+from panto_doe.discrepancy.rig_problem import (
+    CONTACT_STEP_S,
+    FAST_RIG_RMS_ERROR,
+    STEP_ERROR_SHARE,
+    fit_step_s,
+)
+from panto_doe.discrepancy.synthetic import RIG
 from panto_doe.model import rig as exudyn_rig
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.rig import RigConditions, RigSuspension
 
-RIG = RigConditions(mass_kg=0.8, static_load_N=35.0, initial_compression_m=0.045)
+#: A release that bounces on the top stop (the synthetic RIG stays clear of it).
+BOUNCE = RigConditions(mass_kg=0.8, static_load_N=35.0, initial_compression_m=0.045)
+NOISE_SHARE = 0.003  # white noise of the synthetic data, fraction of the range
 CASES = {
     "seed_table1_friction": RigSuspension(10, 1000, 0.0335, 7550, 2.6, 0.5),
     "hardening_quadratic": RigSuspension(
@@ -34,24 +46,43 @@ CASES = {
 }
 
 
+def _rms(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.sqrt(np.mean((a - b) ** 2)))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_free_decay_fast_rig_matches_exudyn(name):
     susp = CASES[name]
-    t = np.arange(0, 1.5, 1e-3)
-    fast = rig_fast.simulate_free_decay(susp, RIG, t)
-    exu = exudyn_rig.simulate_free_decay(susp, RIG, t, step_s=5e-5)
-    assert np.max(np.abs(fast - exu)) < 3e-5
+    t = np.arange(0, 2.0, 1e-3)
+    exu = exudyn_rig.simulate_free_decay(susp, RIG, t, step_s=2.5e-5)
+    sigma = NOISE_SHARE * np.ptp(exu)
+    fast = rig_fast.simulate_free_decay(susp, RIG, t, fit_step_s(sigma, float(np.ptp(exu))))
+    assert _rms(fast, exu) < STEP_ERROR_SHARE * sigma
 
 
-def test_fast_rig_step_convergence():
-    """Halving the step changes the decay by less than half the agreement bound (measured
-    1.0·10⁻⁵ m; rig_problem.fit_step_s refines the step when the noise is lower)."""
+@pytest.mark.slow
+def test_free_decay_bounce_on_the_top_stop():
     susp = CASES["seed_table1_friction"]
     t = np.arange(0, 1.5, 1e-3)
-    coarse = rig_fast.simulate_free_decay(susp, RIG, t)
-    fine = rig_fast.simulate_free_decay(susp, RIG, t, step_s=rig_fast.STEP_S / 2)
-    assert np.max(np.abs(coarse - fine)) < 1.5e-5
+    exu = exudyn_rig.simulate_free_decay(susp, BOUNCE, t, step_s=2.5e-5)
+    assert exu.min() < 0  # it does reach the stop
+    fast = rig_fast.simulate_free_decay(susp, BOUNCE, t, CONTACT_STEP_S)
+    assert _rms(fast, exu) < 0.1 * NOISE_SHARE * np.ptp(exu)
+
+
+@pytest.mark.slow
+def test_fast_rig_error_constant_bounds_the_default_step():
+    """rig_problem.FAST_RIG_RMS_ERROR (the step rule's error model) bounds the fast rig's
+    RMS error at its default step on every case, and halving the step halves it or better
+    (first order at least)."""
+    t = np.arange(0, 2.0, 1e-3)
+    for susp in CASES.values():
+        exu = exudyn_rig.simulate_free_decay(susp, RIG, t, step_s=2.5e-5)
+        coarse = _rms(rig_fast.simulate_free_decay(susp, RIG, t), exu) / np.ptp(exu)
+        half = rig_fast.simulate_free_decay(susp, RIG, t, step_s=rig_fast.STEP_S / 2)
+        assert coarse < FAST_RIG_RMS_ERROR
+        assert _rms(half, exu) / np.ptp(exu) < 0.55 * coarse
 
 
 @pytest.mark.slow

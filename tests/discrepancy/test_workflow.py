@@ -61,7 +61,9 @@ def test_end_stop_named_outputs_written_and_corrected_model_runs_in_exudyn(tmp_p
     exp = load_experiment(yaml_path)
     table = exp.runs[0].table
     t = table["time_s"].to_numpy()
-    force = exudyn_rig.simulate_force_displacement(susp, RIG, t, table["displacement_m"].to_numpy())
+    # z < 0 is blocked by the rig's top stop: negative measured values are sensor noise
+    z = np.maximum(table["displacement_m"].to_numpy(), 0.0)
+    force = exudyn_rig.simulate_force_displacement(susp, RIG, t, z)
     measured = table["force_N"].to_numpy()
     nrmse = np.sqrt(np.mean((force - measured) ** 2)) / np.ptp(measured)
     # Exudyn reads the noisy displacement directly (the fit smooths it): K_B·σ_z adds

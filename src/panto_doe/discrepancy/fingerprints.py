@@ -97,11 +97,12 @@ def force_displacement_fingerprint(z: np.ndarray, v: np.ndarray, f: np.ndarray) 
     out["slope_low_N_per_m"] = float(np.polyfit(zl[lo], fl[lo], 1)[0])
     out["slope_high_N_per_m"] = float(np.polyfit(zl[hi], fl[hi], 1)[0])
     out["intercept_N"] = float(np.polyval(np.polyfit(zl[lo], fl[lo], 1), 0.0))
-    if n > 30:
-        sm = np.convolve(fl, np.ones(9) / 9, mode="same")
-        curv = np.gradient(np.gradient(sm, zl), zl)
-        inner = slice(n // 10, n - n // 10)
-        out["kink_m"] = float(zl[inner][np.argmax(curv[inner])])
+    zu, first = np.unique(zl, return_index=True)  # z held at the top stop repeats
+    if zu.size > 30:
+        sm = np.convolve(fl[first], np.ones(9) / 9, mode="same")
+        curv = np.gradient(np.gradient(sm, zu), zu)
+        inner = slice(zu.size // 10, zu.size - zu.size // 10)
+        out["kink_m"] = float(zu[inner][np.argmax(curv[inner])])
     return out
 
 

@@ -82,36 +82,60 @@ def input_noise_force_std(susp: RigSuspension, displacement_m: np.ndarray) -> fl
     σ_z from fourth differences, reduced by the smoothing gain √Σc² of the Savitzky–Golay
     weights, times the RMS spring slope dF/dz of the base model along the record.
     """
+    slope = _spring_slope(susp, spring_displacement(displacement_m))
+    gain2 = _gain2(displacement_window(displacement_m.size))
+    return float(noise_std(displacement_m) * np.sqrt(gain2 * np.mean(slope**2)))
+
+
+def spring_displacement(displacement_m: np.ndarray) -> np.ndarray:
+    """Smoothed displacement (:func:`displacement_window`) held at z ≥ 0: the rig's top stop
+    blocks z < 0, so a negative measured displacement is sensor noise."""
     window = displacement_window(displacement_m.size)
-    z = savgol_filter(displacement_m, window, 3)
-    slope = _spring_slope(susp, z)
-    return float(noise_std(displacement_m) * np.sqrt(_gain2(window) * np.mean(slope**2)))
+    return np.maximum(savgol_filter(displacement_m, window, 3), 0.0)
 
 
 def imposed_motion(time_s: np.ndarray, displacement_m: np.ndarray):
     """Smoothed imposed displacement and its first two derivatives (Savitzky–Golay, cubic).
 
-    The displacement with :func:`displacement_window`, velocity and acceleration with
-    :func:`velocity_window`: the measured displacement is noisy and the friction sign needs
-    a clean velocity.
+    The displacement from :func:`spring_displacement`, velocity and acceleration with
+    :func:`velocity_window`: the measured
+    displacement is noisy and the friction sign needs a clean velocity.
     """
     dt = float(np.median(np.diff(time_s)))
-    z = savgol_filter(displacement_m, displacement_window(displacement_m.size), 3)
+    z = spring_displacement(displacement_m)
     wv = velocity_window(displacement_m)
     v = savgol_filter(displacement_m, wv, 3, deriv=1, delta=dt)
     a = savgol_filter(displacement_m, wv, 3, deriv=2, delta=dt)
     return z, v, a
 
 
-def fit_step_s(sigma: float, signal_range: float) -> float:
-    """Integration step of the fast rig for a record: numerical error ≤ σ̂/3.
+#: RMS difference of the fast rig from a converged solution at its default step, as a
+#: fraction of the decay's range (tests/discrepancy/test_rig_agreement.py; measured 2.3·10⁻⁴
+#: with friction and an end stop crossed at equilibrium; it falls linearly with the step —
+#: friction reversals and the kink make the tabulated integrator first order).
+FAST_RIG_RMS_ERROR = 2.5e-4
+#: Target RMS numerical error, in units of σ̂: a candidate that mimicked the error exactly
+#: would gain n_eff/400 ≈ 5 BIC units on 2000 white samples, half the naming margin.
+STEP_ERROR_SHARE = 1.0 / 20.0
 
-    Measured (tests/discrepancy/test_rig_agreement.py): at 2·10⁻⁴ s the fast rig differs
-    from converged solutions by ≈ 4.5·10⁻⁴ of the decay's range, falling with h²; the step
-    is 2·10⁻⁴ s · √(σ̂ / (1.35·10⁻³ range)), within [2.5·10⁻⁵, 2·10⁻⁴] s.
+
+def fit_step_s(sigma: float, signal_range: float) -> float:
+    """Integration step of the fast rig for a record: RMS numerical error ≤ σ̂/20.
+
+    ``2·10⁻⁴ s · σ̂ / (20 · FAST_RIG_RMS_ERROR · range)``, within [2.5·10⁻⁵, 2·10⁻⁴] s.
     """
-    ratio = sigma / max(1.35e-3 * signal_range, 1e-300)
-    return float(np.clip(rig_fast.STEP_S * np.sqrt(ratio), 2.5e-5, rig_fast.STEP_S))
+    target = STEP_ERROR_SHARE * sigma / max(FAST_RIG_RMS_ERROR * signal_range, 1e-300)
+    return float(np.clip(rig_fast.STEP_S * target, 2.5e-5, rig_fast.STEP_S))
+
+
+#: Step of the fast rig when the record reaches the top stop: the stiff stop (ω = √(K_top/m),
+#: ≈ 3500 rad/s at 10⁷ N/m and 0.8 kg) needs ω h ≲ 0.1 to time the bounce.
+CONTACT_STEP_S = 2.5e-5
+
+
+def touches_top_stop(y: np.ndarray, sigma: float) -> bool:
+    """True when a free decay comes within the noise (5 σ̂) of the top stop at z = 0."""
+    return bool(np.min(y) < 5.0 * sigma)
 
 
 def creep_vreg(sigma: float, duration_s: float) -> float:
@@ -149,6 +173,8 @@ def rig_problem(exp: Experiment) -> Problem:
     if exp.kind == "free_decay":
         y = table["displacement_m"].to_numpy()
         step = fit_step_s(noise_std(y), float(np.ptp(y)))
+        if touches_top_stop(y, noise_std(y)):
+            step = min(step, CONTACT_STEP_S)
         if "friction_regularisation_velocity_m_per_s" not in exp.suspension_given:
             susp = susp.with_values(
                 {

@@ -37,9 +37,12 @@ BASE = RigSuspension(
     viscous_damping_Ns_per_m=2.6,
     friction_N=0.0,
 )
-#: Rig conditions: the issue's example mass; load and release chosen so that the first
-#: half cycle passes the end stop and the mass stays clear of the top stop.
-RIG = RigConditions(mass_kg=0.8, static_load_N=35.0, initial_compression_m=0.045)
+#: Rig conditions: the issue's example mass; load and release chosen so that the motion
+#: crosses the end stop for every end-stop distance of the physical range (0.03–0.04 m) and
+#: the mass stays clear of the top stop (≥ 7 mm below it for every effect at the ends of
+#: its range): a bounce on the top stop depends on how a tool models that stop, which the
+#: rig definition leaves open ("stiff").
+RIG = RigConditions(mass_kg=0.8, static_load_N=50.0, initial_compression_m=0.038)
 GENERATOR_VREG_M_PER_S = 2e-5
 DRIFT_MIN_CHANGE = {"stiffness_N_per_m": 0.05, "viscous_damping_Ns_per_m": 0.25, "preload_N": 0.15}
 OUT_OF_LIBRARY = ("sensor_delay", "low_pass")

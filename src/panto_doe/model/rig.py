@@ -64,9 +64,12 @@ class RigSuspension:
     The defaults of the optional fields are rig choices, not seed values:
     ``friction_regularisation_velocity_m_per_s = 1e-4`` (assumed: 96 % of F at 0.2 mm/s,
     a hundredth of the rig's peak velocities, so the tanh law follows Coulomb friction that
-    other tools may model exactly), ``end_stop_smoothing_m = 2e-4`` (assumed: kink rounded
-    over ±0.2 mm as in notes/domain.md), ``top_stop_stiffness_N_per_m = 1e5`` (assumed: "stiff"
-    = 100 × K of seed Table 1).
+    other tools may model exactly), ``end_stop_smoothing_m = 2e-5`` (assumed: the rig's
+    definition has a sharp kink at S; rounded over ±0.02 mm the force differs from it by at
+    most (K_B − K)·e/4 ≈ 0.03 N, while the pantograph's ±0.2 mm of notes/domain.md would
+    differ by 0.33 N — the one-DOF rig's Newton iteration converges on the sharper kink),
+    ``top_stop_stiffness_N_per_m = 1e7`` (assumed: "stiff" — 10⁴ × K of seed Table 1, a
+    penetration of ≈ 0.1 mm at 0.5 m/s with 0.8 kg, so the stop acts as rigid and elastic).
     """
 
     preload_N: float
@@ -76,8 +79,8 @@ class RigSuspension:
     viscous_damping_Ns_per_m: float
     friction_N: float
     friction_regularisation_velocity_m_per_s: float = 1e-4
-    end_stop_smoothing_m: float = 2e-4
-    top_stop_stiffness_N_per_m: float = 1e5
+    end_stop_smoothing_m: float = 2e-5
+    top_stop_stiffness_N_per_m: float = 1e7
     progressive_stiffness_N_per_m3: float = 0.0
     quadratic_damping_Ns2_per_m2: float = 0.0
 
