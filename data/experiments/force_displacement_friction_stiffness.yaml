@@ -2,8 +2,8 @@ kind: force_displacement
 data: ../measurements/force_displacement_friction_stiffness.csv
 rig:
   mass_kg: 0.8
-  static_load_N: 35.0
-  initial_compression_m: 0.045
+  static_load_N: 50.0
+  initial_compression_m: 0.038
 suspension:
   preload_N: 10.0
   stiffness_N_per_m: 1000.0

@@ -13,7 +13,7 @@ hidden:
     end_stop_stiffness_N_per_m: 5647.4136157196535
   noise:
     white_fraction: 0.003
-    bias: 0.4227994706529099
-    drift: -0.11798112153721803
+    bias: 0.42279947065290985
+    drift: -0.11798112153721801
     coloured: false
 generator: panto_doe.model.rig (Exudyn), v_reg = 2e-05 m/s

@@ -12,7 +12,7 @@ hidden:
     friction_N: 0.3083634404022309
   noise:
     white_fraction: 0.003
-    bias: 0.0001271016459783127
-    drift: -0.00020344259259622645
+    bias: 2.4213695911239693e-05
+    drift: -3.875714617700378e-05
     coloured: false
 generator: panto_doe.model.rig (Exudyn), v_reg = 2e-05 m/s

@@ -9,7 +9,7 @@ hidden:
   values: {}
   noise:
     white_fraction: 0.003
-    bias: -2.2706227889643587e-05
-    drift: 0.00012495594659503472
+    bias: -4.432118413129885e-06
+    drift: 2.4390645351821185e-05
     coloured: false
 generator: panto_doe.model.rig (Exudyn), v_reg = 2e-05 m/s
