@@ -221,6 +221,18 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
     return force_displacement_fingerprint(z, v, problem.y)
 
 
+#: Fixed starts across the fit range of the one-parameter effects (log-spaced): a decay
+#: that sticks has a cost with many local minima in the friction force (the rest position
+#: jumps with it), so a fit from one start finds a minimum near that start. Each start
+#: costs one simulation; the descent starts from the best.
+RANGE_STARTS = {
+    "friction": ("friction_N", np.geomspace(0.02, 6.0, 12)),
+    "viscous_damping": ("viscous_damping_Ns_per_m", np.geomspace(0.3, 50.0, 8)),
+    "quadratic_damping": ("quadratic_damping_Ns2_per_m2", np.geomspace(1.0, 400.0, 7)),
+    "progressive_stiffness": ("progressive_stiffness_N_per_m3", np.geomspace(1e4, 1e7, 7)),
+}
+
+
 def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     """Start values per effect: from the fingerprint, plus fixed starts across the range.
 
@@ -282,4 +294,6 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
                     "end_stop_stiffness_N_per_m": max(fp["slope_high_N_per_m"], k),
                 }
             )
+    for name, (param, values) in RANGE_STARTS.items():  # after the informed seeds
+        seeds[name].extend({param: float(v)} for v in values)
     return lambda eff: seeds[eff.name]
