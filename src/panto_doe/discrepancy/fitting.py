@@ -1,8 +1,9 @@
 """Output-error least squares with sensor nuisance, noise level and effective sample size.
 
 Measurement model of one channel c: ``y = model(θ) + b_c + d_c τ + e``, τ = (t − t̄)/T ∈
-[−½, ½]; the sensor bias b_c and drift d_c are bounded by the declared accuracy,
-``|b_c| ≤ bias_fraction · R_c`` and ``|d_c| ≤ drift_fraction · R_c`` (R_c = range of y_c):
+[−½, ½] over the whole record; the sensor bias b_c and drift d_c are bounded by the
+declared accuracy, ``|b_c| ≤ bias_fraction · R_c`` and ``|d_c| ≤ drift_fraction · R_c``
+(R_c = range of the record of channel c):
 an accuracy is a maximum permissible error, so the prior is uniform inside the bounds. They
 enter linearly and are solved exactly for every θ (variable projection, a two-variable
 box-constrained least squares per channel), so every model — "nothing missing" and each
@@ -37,7 +38,10 @@ class Problem:
 
     ``predict(values)`` returns the model output at every sample (same shape as ``y``);
     ``channel`` numbers the channels; ``block`` numbers ten contiguous blocks per channel
-    (the held-back check fits on even blocks and scores odd ones).
+    (the held-back check fits on even blocks and scores odd ones). When ``y`` keeps only a
+    window of the measured record, ``record_range`` (each channel's range) and
+    ``record_time`` (rows: mean time, duration) describe the whole record: the sensor's
+    declared accuracy refers to its range, and its drift to its time axis (default: ``y``).
     """
 
     kind: str
@@ -50,6 +54,8 @@ class Problem:
     drift_fraction: float
     block: np.ndarray | None = None
     sigma: np.ndarray | None = None
+    record_range: np.ndarray | None = None
+    record_time: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -61,6 +67,13 @@ class Problem:
             self.sigma = np.array(
                 [noise_std(self.y[self.channel == c]) for c in np.unique(self.channel)]
             )
+        if self.record_range is None:
+            self.record_range = np.array(
+                [np.ptp(self.y[self.channel == c]) for c in np.unique(self.channel)]
+            )
+        if self.record_time is None:
+            t_of = [self.t[self.channel == c] for c in np.unique(self.channel)]
+            self.record_time = np.array([(np.mean(tc), np.ptp(tc)) for tc in t_of])
 
 
 def noise_std(y: np.ndarray) -> float:
@@ -139,17 +152,17 @@ def _project(problem: Problem, r: np.ndarray, mask: np.ndarray):
     """Remove bias and drift per channel within the sensor bounds; residual and estimates."""
     out = np.empty_like(r)
     estimates = {}
-    for c in np.unique(problem.channel):
+    for i, c in enumerate(np.unique(problem.channel)):
         idx = np.flatnonzero((problem.channel == c) & mask)
         all_idx = np.flatnonzero(problem.channel == c)
         t_c = problem.t[all_idx]
-        span = max(np.ptp(t_c), 1e-12)
-        tau = (problem.t[idx] - t_c.mean()) / span
+        centre, span = problem.record_time[i][0], max(float(problem.record_time[i][1]), 1e-12)
+        tau = (problem.t[idx] - centre) / span
         a = np.column_stack([np.ones(idx.size), tau])
-        rng = max(np.ptp(problem.y[all_idx]), 1e-12)
+        rng = max(float(problem.record_range[i]), 1e-12)
         bound = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
         coef = _box_lsq(a, r[idx], bound)
-        tau_all = (t_c - t_c.mean()) / span
+        tau_all = (t_c - centre) / span
         out[all_idx] = r[all_idx] - coef[0] - coef[1] * tau_all
         estimates[int(c)] = (float(coef[0]), float(coef[1]))
     return out, estimates

@@ -129,6 +129,11 @@ def line_problem(exp: Experiment) -> Problem:
         )
         return simulate_all(changed)
 
+    record_range = np.array(
+        [np.ptp(run.table[f"contact_force_{strip}_N"]) for run in exp.runs for strip in STRIPS]
+    )
+    times = [run.table["time_s"].to_numpy() for run in exp.runs for _ in STRIPS]
+    record_time = np.array([(np.mean(tc), np.ptp(tc)) for tc in times])
     return Problem(
         kind="line_test",
         base=base,
@@ -138,6 +143,8 @@ def line_problem(exp: Experiment) -> Problem:
         predict=predict,
         bias_fraction=exp.sensor.bias_fraction,
         drift_fraction=exp.sensor.drift_fraction,
+        record_range=record_range,
+        record_time=record_time,
     )
 
 
