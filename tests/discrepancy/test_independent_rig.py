@@ -121,3 +121,17 @@ def test_triangle_drive_force_displacement_from_another_simulator(
     assert outcome.verdict == "explained"
     assert outcome.chosen.name == expected
     assert outcome.chosen.gap_after < 0.2 * outcome.gap_before
+
+
+@pytest.mark.slow
+def test_free_decay_nothing_hidden_from_another_simulator(tmp_path):
+    """Negative control: the other simulator's decay of the base model itself."""
+    t = np.arange(0, 3.0, 2e-3)
+    exp = _write(
+        tmp_path,
+        "free_decay",
+        {"time_s": t, "displacement_m": _karnopp_decay(SUSPENSION, t)},
+        SUSPENSION,
+    )
+    _, outcome = diagnose(exp)
+    assert outcome.verdict == "nothing_missing"
