@@ -168,13 +168,18 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
 
 
 def summarise(rows: pd.DataFrame) -> pd.DataFrame:
-    """Success share per kind, group and label."""
+    """Success share per kind, group and label; shrinks are medians over the cases in which
+    an effect was named (with nothing named there is no gap to shrink)."""
+    rows = rows.copy()
+    unnamed = rows["named"].isna()
+    rows.loc[unnamed, ["shrink", "raw_shrink"]] = np.nan
     g = rows.groupby(["kind", "group", "label"], sort=False)
     return pd.DataFrame(
         {
             "n": g.size(),
             "success_%": 100 * g["ok"].mean(),
             "median_shrink_%": 100 * g["shrink"].median(),
+            "min_shrink_%": 100 * g["shrink"].min(),
             "median_raw_shrink_%": 100 * g["raw_shrink"].median(),
             "verdicts": g["verdict"].agg(
                 lambda v: ", ".join(f"{k}:{n}" for k, n in v.value_counts().items())
