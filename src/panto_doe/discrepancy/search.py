@@ -27,7 +27,10 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    shrink by ≥ 80 % — the success criterion of issue 5 — or the best candidate is not named
    and the verdict is ``unexplained`` (with the fingerprint) — unless what is left is below
    the resolution of the noise estimate itself (:func:`noise_resolution`): a gap that small
-   cannot be called unclosed.
+   cannot be called unclosed. When the gap was below that resolution to begin with and the
+   candidate closes less than 80 % of it, the verdict is ``nothing_missing``: its ΔBIC
+   then rests on differences the noise estimate cannot tell from noise (measured: a white
+   control whose best candidate closed 11 %).
 
 References
 ----------
@@ -279,6 +282,21 @@ def search(
         )
     sys_after = systematic(problem, best.result)
     closure = 1.0 - sys_after / max(sys_before, 1e-300)
-    resolved = sys_after <= noise_resolution(problem.y.size) * _noise(problem)
+    floor = noise_resolution(problem.y.size) * _noise(problem)
+    if sys_before <= floor and closure < MIN_SYSTEMATIC_CLOSURE:
+        # no resolvable gap to begin with, and the candidate closes little of it
+        return SearchOutcome(
+            "nothing_missing",
+            null,
+            candidates,
+            None,
+            gap_before,
+            None,
+            [
+                f"{best.name} passed ΔBIC but closes {closure:.0%} of a gap that is below "
+                "the resolution of the noise estimate"
+            ],
+        )
+    resolved = sys_after <= floor
     verdict = "explained" if closure >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
     return SearchOutcome(verdict, null, candidates, best, gap_before, float(closure))
