@@ -214,20 +214,25 @@ def search(
         )
     singles = sorted(candidates, key=lambda c: c.delta_bic)
     sys_before = systematic(problem, null)
-    best_closure = 1.0 - systematic(problem, singles[0].result) / max(sys_before, 1e-300)
-    n_final = n_pair_finalists + (1 if best_closure < MIN_SYSTEMATIC_CLOSURE else 0)
-    unresolved = systematic(problem, singles[0].result) > noise_resolution(problem.y.size) * _noise(
-        problem
+    floor = noise_resolution(problem.y.size) * _noise(problem)
+
+    def closure(result: FitResult) -> float:
+        return 1.0 - systematic(problem, result) / max(sys_before, 1e-300)
+
+    def nothing_missing(notes: list[str]) -> SearchOutcome:
+        return SearchOutcome("nothing_missing", null, candidates, None, gap_before, None, notes)
+
+    best_single = singles[0].result
+    # structure left: a resolvable systematic residual, or one that is not white (τ_int > 2)
+    # even when its variance excess is below what the noise estimate resolves
+    seek_pairs = (
+        systematic(problem, best_single) > floor
+        or best_single.n_eff < STRUCTURED_NEFF_SHARE * best_single.n
     )
-    # structure left: the best single's residual is not white (τ_int > 2) even when its
-    # variance excess is below what the noise estimate resolves
-    structured = singles[0].result.n_eff < STRUCTURED_NEFF_SHARE * singles[0].result.n
-    seek_pairs = unresolved or structured
-    finalists = [c for c in singles[:n_final] if np.isfinite(c.delta_bic)]
-    pairs = list(itertools.combinations(finalists, 2)) if seek_pairs else []
-    if all_pairs and seek_pairs:  # every pair: the two effects bias each other's singles
-        ranked_singles = [c for c in singles if np.isfinite(c.delta_bic)]
-        pairs = list(itertools.combinations(ranked_singles, 2))
+    n_final = n_pair_finalists + (1 if closure(best_single) < MIN_SYSTEMATIC_CLOSURE else 0)
+    # on the rigs every pair: the two effects bias each other's singles
+    pool = [c for c in (singles if all_pairs else singles[:n_final]) if np.isfinite(c.delta_bic)]
+    pairs = list(itertools.combinations(pool, 2)) if seek_pairs else []
     judged: list[tuple[Candidate, tuple[Candidate, Candidate]]] = []
     for a, b in pairs:
         effs = a.effects + b.effects
@@ -265,38 +270,22 @@ def search(
                 f"{sys_before / _noise(problem):.1f} × the white-noise level: if the "
                 "sensor noise is white, something outside the library is missing"
             )
-        return SearchOutcome("nothing_missing", null, candidates, None, gap_before, None, notes)
+        return nothing_missing(notes)
     specs = _specs(best.effects, refit)
     best.held_back_ratio = _held_back(
         problem, specs, best.result.values, list(refit), null_start, max_nfev, tol
     )
     if best.held_back_ratio >= 1.0:
-        return SearchOutcome(
-            "nothing_missing",
-            null,
-            candidates,
-            None,
-            gap_before,
-            None,
-            [f"{best.name} passed ΔBIC but did not predict held-back blocks"],
-        )
-    sys_after = systematic(problem, best.result)
-    closure = 1.0 - sys_after / max(sys_before, 1e-300)
-    floor = noise_resolution(problem.y.size) * _noise(problem)
-    if sys_before <= floor and closure < MIN_SYSTEMATIC_CLOSURE:
+        return nothing_missing([f"{best.name} passed ΔBIC but did not predict held-back blocks"])
+    closed = closure(best.result)
+    if sys_before <= floor and closed < MIN_SYSTEMATIC_CLOSURE:
         # no resolvable gap to begin with, and the candidate closes little of it
-        return SearchOutcome(
-            "nothing_missing",
-            null,
-            candidates,
-            None,
-            gap_before,
-            None,
+        return nothing_missing(
             [
-                f"{best.name} passed ΔBIC but closes {closure:.0%} of a gap that is below "
+                f"{best.name} passed ΔBIC but closes {closed:.0%} of a gap that is below "
                 "the resolution of the noise estimate"
-            ],
+            ]
         )
-    resolved = sys_after <= floor
-    verdict = "explained" if closure >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
-    return SearchOutcome(verdict, null, candidates, best, gap_before, float(closure))
+    resolved = systematic(problem, best.result) <= floor
+    verdict = "explained" if closed >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
+    return SearchOutcome(verdict, null, candidates, best, gap_before, float(closed))
