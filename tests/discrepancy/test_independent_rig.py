@@ -59,7 +59,8 @@ def _karnopp_decay(p: dict, t_out: np.ndarray, h: float = 1e-5) -> np.ndarray:
     return out
 
 
-def _write(tmp_path, kind: str, table: dict, suspension: dict):
+def _diagnose(tmp_path, kind: str, table: dict):
+    """Add the noise, write CSV and experiment file (base model: SUSPENSION), run the search."""
     rng = np.random.default_rng(7)
     column = "displacement_m" if kind == "free_decay" else "force_N"
     y = table[column]
@@ -69,24 +70,20 @@ def _write(tmp_path, kind: str, table: dict, suspension: dict):
         "kind": kind,
         "data": "m.csv",
         "rig": RIG,
-        "suspension": suspension,
+        "suspension": SUSPENSION,
         "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
     }
     (tmp_path / "e.yaml").write_text(yaml.safe_dump(exp))
-    return load_experiment(tmp_path / "e.yaml")
+    return diagnose(load_experiment(tmp_path / "e.yaml"))[1]
 
 
 @pytest.mark.slow
 def test_free_decay_with_sticking_friction_from_another_simulator(tmp_path):
     truth = {**SUSPENSION, "friction_N": 1.3}
     t = np.arange(0, 3.0, 2e-3)
-    exp = _write(
-        tmp_path,
-        "free_decay",
-        {"time_s": t, "displacement_m": _karnopp_decay(truth, t)},
-        SUSPENSION,
+    outcome = _diagnose(
+        tmp_path, "free_decay", {"time_s": t, "displacement_m": _karnopp_decay(truth, t)}
     )
-    _, outcome = diagnose(exp)
     assert outcome.verdict == "explained"
     assert outcome.chosen.name == "friction"
     # the noise (0.2 % of a 16 mm range) leaves the friction force resolved to < 1 %
@@ -111,13 +108,9 @@ def test_triangle_drive_force_displacement_from_another_simulator(
     v = np.gradient(z, t)
     force = np.array([_elastic(zi, truth) for zi in z])
     force += truth["viscous_damping_Ns_per_m"] * v + truth["friction_N"] * np.sign(v)
-    exp = _write(
-        tmp_path,
-        "force_displacement",
-        {"time_s": t, "displacement_m": z, "force_N": force},
-        SUSPENSION,
+    outcome = _diagnose(
+        tmp_path, "force_displacement", {"time_s": t, "displacement_m": z, "force_N": force}
     )
-    _, outcome = diagnose(exp)
     assert outcome.verdict == "explained"
     assert outcome.chosen.name == expected
     assert outcome.chosen.gap_after < 0.2 * outcome.gap_before
@@ -127,11 +120,7 @@ def test_triangle_drive_force_displacement_from_another_simulator(
 def test_free_decay_nothing_hidden_from_another_simulator(tmp_path):
     """Negative control: the other simulator's decay of the base model itself."""
     t = np.arange(0, 3.0, 2e-3)
-    exp = _write(
-        tmp_path,
-        "free_decay",
-        {"time_s": t, "displacement_m": _karnopp_decay(SUSPENSION, t)},
-        SUSPENSION,
+    outcome = _diagnose(
+        tmp_path, "free_decay", {"time_s": t, "displacement_m": _karnopp_decay(SUSPENSION, t)}
     )
-    _, outcome = diagnose(exp)
     assert outcome.verdict == "nothing_missing"

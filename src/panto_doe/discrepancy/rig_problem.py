@@ -22,8 +22,13 @@ WINDOW_LADDER = (0.005, 0.01, 0.02, 0.05, 0.1, 0.2)
 MAX_VELOCITY_BIAS = 0.5
 
 
+def _odd_window(fraction: float, n: int) -> int:
+    """Odd Savitzky–Golay window of ``fraction`` of ``n`` samples, at least 7."""
+    return max(7, int(fraction * n) | 1)
+
+
 def _windows(n: int) -> list[int]:
-    return sorted({max(7, int(f * n) | 1) for f in WINDOW_LADDER if max(7, int(f * n) | 1) < n})
+    return sorted(w for w in {_odd_window(f, n) for f in WINDOW_LADDER} if w < n)
 
 
 def _spring_slope(susp: RigSuspension, z: np.ndarray) -> np.ndarray:
@@ -53,7 +58,7 @@ DISPLACEMENT_WINDOW_FRACTION = 0.02
 
 def displacement_window(n: int) -> int:
     """Savitzky–Golay window (cubic, odd, ≥ 7) of the displacement in the spring force."""
-    return max(7, int(DISPLACEMENT_WINDOW_FRACTION * n) | 1)
+    return _odd_window(DISPLACEMENT_WINDOW_FRACTION, n)
 
 
 def velocity_window(displacement_m: np.ndarray) -> int:
@@ -172,17 +177,13 @@ def rig_problem(exp: Experiment) -> Problem:
     susp, rig = exp.suspension, exp.rig
     if exp.kind == "free_decay":
         y = table["displacement_m"].to_numpy()
-        step = fit_step_s(noise_std(y), float(np.ptp(y)))
-        if touches_top_stop(y, noise_std(y)):
+        sigma_y = noise_std(y)
+        step = fit_step_s(sigma_y, float(np.ptp(y)))
+        if touches_top_stop(y, sigma_y):
             step = min(step, CONTACT_STEP_S)
         if "friction_regularisation_velocity_m_per_s" not in exp.suspension_given:
-            susp = susp.with_values(
-                {
-                    "friction_regularisation_velocity_m_per_s": creep_vreg(
-                        noise_std(y), float(np.ptp(t))
-                    )
-                }
-            )
+            vreg = creep_vreg(sigma_y, float(np.ptp(t)))
+            susp = susp.with_values({"friction_regularisation_velocity_m_per_s": vreg})
     else:
         y = table["force_N"].to_numpy()
         motion = imposed_motion(t, table["displacement_m"].to_numpy())
