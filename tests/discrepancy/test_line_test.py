@@ -97,5 +97,6 @@ def test_simulate_output_without_conditions_is_reproduced(tmp_path):
     span = problem.base["catenary.span_length_m"]
     assert problem.t.size > 0
     assert np.ptp(problem.t) * 180 / 3.6 == pytest.approx(3 * span, rel=0.01)  # spans 1-4
-    # same model, same conditions, same sampling: only the CSV's 9 significant digits differ
+    # same model, same conditions, same sampling: the difference is exactly 0 (measured);
+    # 1e-6 of the range only leaves room for the CSV round trip of another pandas version
     assert np.max(np.abs(problem.y - problem.predict({}))) < 1e-6 * np.ptp(problem.y)
