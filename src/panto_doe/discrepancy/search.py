@@ -15,8 +15,9 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    effective) — a small second effect may hide in the sensor drift or in the first
    effect's estimate and leave no variance excess above the noise (friction's ±F step over
    one loading cycle is 75 % a linear drift). On the rigs every pair of library effects is
-   fitted; on line tests, where an evaluation is a full-model run, the pairs of the two
-   best singles (three when the best closes less than 80 % of the gap). Pairs are
+   fitted; on line tests, where an evaluation is a full-model run, forward selection: the
+   best single with every other effect, and the pairs among the two best singles (three
+   when the best closes less than 80 % of the gap). Pairs are
    fitted from the singles' estimates and from the fingerprint seeds. Each partner must
    pay for itself: a pair ``a+b`` is ranked only when it beats each of its two singles by
    ΔBIC ≤ −10 (effective samples), the singles being first refitted from the pair's own
@@ -148,6 +149,25 @@ def _held_back(
     return float(c.rss / n.rss)
 
 
+def _pair_pool(
+    singles: list[Candidate], all_pairs: bool, n_final: int
+) -> list[tuple[Candidate, Candidate]]:
+    """The pairs to fit, from the singles ranked best first.
+
+    Every pair when ``all_pairs`` (rigs: the two effects bias each other's singles);
+    otherwise forward selection — the best single with every other effect — and the pairs
+    among the ``n_final`` best singles. A partner whose effect alone is masked by the
+    other's (a dropper term beside missing catenary damping fits to nearly nothing alone)
+    ranks anywhere among the singles, so it is only found by pairing it with the best.
+    """
+    pool = [c for c in singles if np.isfinite(c.delta_bic)]
+    if all_pairs:
+        return list(itertools.combinations(pool, 2))
+    chosen = list(itertools.combinations(pool[:n_final], 2))
+    chosen += [(pool[0], c) for c in pool[n_final:]]
+    return chosen
+
+
 def _partners_pay(pair: Candidate, partners: tuple[Candidate, Candidate]) -> bool:
     """Each partner pays for itself: the pair beats each single by the ΔBIC margin."""
     return all(delta_bic(pair.result, s.result) <= -DELTA_BIC_MARGIN for s in partners)
@@ -191,8 +211,9 @@ def search(
 
     ``seeds_of(effect)`` returns a list of start dicts for the effect's parameters;
     ``max_nfev`` bounds each fit and ``tol`` is its relative tolerance (fitting.fit);
-    ``all_pairs`` fits every pair of singles when pairs are sought, not only the finalists'
-    (rigs; line tests, where one evaluation is a full-model run, switch it off).
+    ``all_pairs`` fits every pair of singles when pairs are sought, not only those of
+    forward selection (:func:`_pair_pool`; line tests, where one evaluation is a
+    full-model run, switch it off).
     """
     null_start = {p.name: problem.base[p.name] for p in refit}
     null = fit(problem, list(refit), [null_start], max_nfev=max_nfev, tol=tol)
@@ -230,9 +251,7 @@ def search(
         or best_single.n_eff < STRUCTURED_NEFF_SHARE * best_single.n
     )
     n_final = n_pair_finalists + (1 if closure(best_single) < MIN_SYSTEMATIC_CLOSURE else 0)
-    # on the rigs every pair: the two effects bias each other's singles
-    pool = [c for c in (singles if all_pairs else singles[:n_final]) if np.isfinite(c.delta_bic)]
-    pairs = list(itertools.combinations(pool, 2)) if seek_pairs else []
+    pairs = _pair_pool(singles, all_pairs, n_final) if seek_pairs else []
     judged: list[tuple[Candidate, tuple[Candidate, Candidate]]] = []
     for a, b in pairs:
         effs = a.effects + b.effects
