@@ -11,7 +11,13 @@ import numpy as np
 
 from panto_doe.discrepancy.effects import Effect, ParamSpec
 from panto_doe.discrepancy.fitting import Problem, evaluate, fit
-from panto_doe.discrepancy.search import Candidate, _converge_single, _partners_pay, delta_bic
+from panto_doe.discrepancy.search import (
+    Candidate,
+    _converge_single,
+    _partners_pay,
+    delta_bic,
+    search,
+)
 
 T_S = np.linspace(0.0, 10.0, 2000)
 F1 = np.sin(2 * np.pi * 0.7 * T_S)
@@ -66,3 +72,47 @@ def test_pair_with_both_effects_still_pays():
     for single in (a, b):
         _converge_single(problem, single, pair, (), null, max_nfev=30, tol=1e-8)
     assert _partners_pay(pair, (a, b))
+
+
+def test_forward_selection_pairs_a_masked_effect_with_the_best_single():
+    """y = a f₁ + a b f₂: b alone (a at its base 0) does nothing and ranks last among the
+    singles, below two distractors that each fit half of the f₂ term. Pairing only the best
+    singles fits a with the distractors; forward selection pairs a with b and names it."""
+    f3 = np.sin(2 * np.pi * 5.3 * T_S)
+    rng = np.random.default_rng(11)
+
+    def spec(name: str) -> ParamSpec:
+        return ParamSpec(name, -10.0, 10.0, 1.0, (0.5, 2.0), "toy")
+
+    library = tuple(Effect(f"{n}_effect", ("toy",), (spec(n),), n) for n in "abcd")
+
+    def predict(v: dict[str, float]) -> np.ndarray:
+        return v["a"] * F1 + v["a"] * v["b"] * F2 + v["c"] * (F2 + f3) + v["d"] * (F2 - f3)
+
+    problem = Problem(
+        kind="toy",
+        base=dict.fromkeys("abcd", 0.0),
+        t=T_S,
+        y=1.5 * F1 + 1.5 * 0.8 * F2 + rng.normal(0.0, 0.05, T_S.size),
+        channel=np.zeros(T_S.size, int),
+        predict=predict,
+        bias_fraction=0.01,
+        drift_fraction=0.01,
+    )
+    outcome = search(
+        problem,
+        library,
+        lambda eff: [{eff.params[0].name: 1.25}],
+        (),
+        all_pairs=False,
+        n_pair_finalists=2,
+    )
+    singles = sorted(
+        (c for c in outcome.candidates if "+" not in c.name), key=lambda c: c.delta_bic
+    )
+    assert [c.name for c in singles] == ["a_effect", "c_effect", "d_effect", "b_effect"]
+    assert outcome.verdict == "explained"
+    assert outcome.chosen.name == "a_effect+b_effect"
+    # standard error of a, b ≈ 0.002 (noise 0.05, 2000 samples): 0.01 is 5 SE
+    assert abs(outcome.chosen.result.values["a"] - 1.5) < 0.01
+    assert abs(outcome.chosen.result.values["b"] - 0.8) < 0.01
