@@ -116,3 +116,39 @@ def test_forward_selection_pairs_a_masked_effect_with_the_best_single():
     # standard error of a, b ≈ 0.002 (noise 0.05, 2000 samples): 0.01 is 5 SE
     assert abs(outcome.chosen.result.values["a"] - 1.5) < 0.01
     assert abs(outcome.chosen.result.values["b"] - 0.8) < 0.01
+
+
+def _below_resolution_outcome(b_direction: np.ndarray):
+    """A structured residual of 0.3 σ RMS (below the 0.52 σ the noise estimate resolves on
+    2000 samples, search.noise_resolution), which effect a reproduces exactly. The noise
+    level is given (σ, not estimated), so the closure is exact and only the rival rule acts."""
+    rng = np.random.default_rng(5)
+    sigma = 0.05
+    g = np.sqrt(2) * 0.3 * sigma * np.sin(2 * np.pi * 0.3 * T_S)
+    library = (A, B)
+    problem = Problem(
+        kind="toy",
+        base={"a": 0.0, "b": 0.0},
+        t=T_S,
+        y=g + rng.normal(0.0, sigma, T_S.size),
+        channel=np.zeros(T_S.size, int),
+        predict=lambda v: v["a"] * g + v["b"] * b_direction,
+        bias_fraction=0.0,
+        drift_fraction=0.0,
+        sigma=np.array([sigma]),
+    )
+    return search(problem, library, lambda eff: [{eff.params[0].name: 1.0}], ())
+
+
+def test_below_resolution_gap_named_only_when_one_effect_has_its_signature():
+    outcome = _below_resolution_outcome(np.cos(2 * np.pi * 4.3 * T_S))  # b: another shape
+    assert outcome.verdict == "explained" and outcome.chosen.name == "a_effect"
+
+
+def test_below_resolution_gap_absorbed_by_two_effects_is_nothing_missing():
+    # b's shape is a's with 2 % of another shape mixed in: both absorb the residual about
+    # equally (ΔBIC within the margin), as any parameter absorbs a small simulator mismatch
+    g_like = np.sin(2 * np.pi * 0.3 * T_S) + 0.02 * np.cos(2 * np.pi * 4.3 * T_S)
+    outcome = _below_resolution_outcome(np.sqrt(2) * 0.3 * 0.05 * g_like)
+    assert outcome.verdict == "nothing_missing"
+    assert "nearly as well" in outcome.notes[0]

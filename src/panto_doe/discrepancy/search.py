@@ -28,10 +28,11 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    shrink by ≥ 80 % — the success criterion of issue 5 — or the best candidate is not named
    and the verdict is ``unexplained`` (with the fingerprint) — unless what is left is below
    the resolution of the noise estimate itself (:func:`noise_resolution`): a gap that small
-   cannot be called unclosed. When the gap was below that resolution to begin with and the
-   candidate closes less than 80 % of it, the verdict is ``nothing_missing``: its ΔBIC
-   then rests on differences the noise estimate cannot tell from noise (measured: a white
-   control whose best candidate closed 11 %).
+   cannot be called unclosed. When the gap was below that resolution to begin with, the
+   verdict is ``nothing_missing`` unless the candidate closes ≥ 80 % of it and beats every
+   candidate of other effects by ΔBIC ≤ −10: its ΔBIC then rests on differences the noise
+   estimate cannot tell from noise, and only a signature specific to one effect says which
+   (:func:`_unresolved_gap_objection`).
 
 References
 ----------
@@ -197,6 +198,28 @@ def _converge_single(
         single.gap_after = nrmse(problem, res)
 
 
+def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: float) -> str:
+    """Why a candidate for a gap below the noise-estimate resolution is not named, or "".
+
+    Below that resolution the candidate must close ≥ 80 % of the gap and beat every
+    candidate of other effects by the ΔBIC margin: an effect that is really missing leaves a
+    signature no other effect has, whereas a tiny model–simulator mismatch is absorbed
+    about equally by any parameter (measured: a white control whose six best effects, from
+    C + 0.07 % to K − 0.006 %, lay between ΔBIC −30 and −25; another whose best closed 11 %).
+    """
+    if closed < MIN_SYSTEMATIC_CLOSURE:
+        return f"closes {closed:.0%} of a gap that is below the resolution of the noise estimate"
+    own = {e.name for e in best.effects}
+    rivals = [c for c in ranked if not own & {e.name for e in c.effects}]
+    if rivals and rivals[0].delta_bic - best.delta_bic < DELTA_BIC_MARGIN:
+        return (
+            f"{rivals[0].name} explains the gap, which is below the resolution of the noise "
+            f"estimate, nearly as well (ΔBIC {rivals[0].delta_bic:.1f} against "
+            f"{best.delta_bic:.1f})"
+        )
+    return ""
+
+
 def search(
     problem: Problem,
     library: tuple[Effect, ...],
@@ -297,14 +320,11 @@ def search(
     if best.held_back_ratio >= 1.0:
         return nothing_missing([f"{best.name} passed ΔBIC but did not predict held-back blocks"])
     closed = closure(best.result)
-    if sys_before <= floor and closed < MIN_SYSTEMATIC_CLOSURE:
-        # no resolvable gap to begin with, and the candidate closes little of it
-        return nothing_missing(
-            [
-                f"{best.name} passed ΔBIC but closes {closed:.0%} of a gap that is below "
-                "the resolution of the noise estimate"
-            ]
-        )
+    if sys_before <= floor:
+        # no resolvable gap to begin with: the evidence must also say which effect
+        why = _unresolved_gap_objection(best, ranked, closed)
+        if why:
+            return nothing_missing([f"{best.name} passed ΔBIC but {why}"])
     resolved = systematic(problem, best.result) <= floor
     verdict = "explained" if closed >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
     return SearchOutcome(verdict, null, candidates, best, gap_before, float(closed))
