@@ -196,6 +196,12 @@ def main() -> None:
     parser.add_argument("--jobs", type=int, default=1, help="worker processes")
     parser.add_argument("--labels", nargs="+", default=None, help="only these labels")
     parser.add_argument(
+        "--skip-first",
+        type=int,
+        default=0,
+        help="skip the first K seeds of every label (extend a run that did them)",
+    )
+    parser.add_argument(
         "--merge",
         nargs="+",
         type=Path,
@@ -220,6 +226,11 @@ def main() -> None:
             for c in scenarios(kind, args.seeds)
             if c[0] in args.groups and (args.labels is None or c[1] in args.labels)
         ]
+        seen: dict[tuple[str, str], int] = {}
+        for c in list(cases):
+            seen[c[:2]] = seen.get(c[:2], 0) + 1
+            if seen[c[:2]] <= args.skip_first:
+                cases.remove(c)
         futures = [pool.submit(score_case, g, label, sc, Path(tmp)) for g, label, sc in cases]
         for future in futures:
             row = future.result()
