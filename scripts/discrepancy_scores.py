@@ -226,11 +226,14 @@ def main() -> None:
             for c in scenarios(kind, args.seeds)
             if c[0] in args.groups and (args.labels is None or c[1] in args.labels)
         ]
-        seen: dict[tuple[str, str], int] = {}
-        for c in list(cases):
-            seen[c[:2]] = seen.get(c[:2], 0) + 1
-            if seen[c[:2]] <= args.skip_first:
-                cases.remove(c)
+        # seed-major order, so a run stopped early has covered every label evenly
+        index: dict[tuple[str, str], int] = {}
+        ordered = []
+        for c in cases:
+            index[c[:2]] = index.get(c[:2], -1) + 1
+            if index[c[:2]] >= args.skip_first:
+                ordered.append((index[c[:2]], c))
+        cases = [c for _, c in sorted(ordered, key=lambda item: item[0])]
         futures = [pool.submit(score_case, g, label, sc, Path(tmp)) for g, label, sc in cases]
         for future in futures:
             row = future.result()
