@@ -39,9 +39,9 @@ def _elastic(z: float, p: dict) -> float:
     return force + (1e7 * z if z < 0 else 0.0)
 
 
-def _karnopp_decay(p: dict, t_out: np.ndarray, h: float = 1e-5) -> np.ndarray:
-    m, load = RIG["mass_kg"], RIG["static_load_N"]
-    z, v = RIG["initial_compression_m"], 0.0
+def _karnopp_decay(p: dict, t_out: np.ndarray, h: float = 1e-5, rig: dict = RIG) -> np.ndarray:
+    m, load = rig["mass_kg"], rig["static_load_N"]
+    z, v = rig["initial_compression_m"], 0.0
     out = np.empty(t_out.size)
     friction, damping = p["friction_N"], p["viscous_damping_Ns_per_m"]
     k = 0
@@ -59,7 +59,7 @@ def _karnopp_decay(p: dict, t_out: np.ndarray, h: float = 1e-5) -> np.ndarray:
     return out
 
 
-def _diagnose(tmp_path, kind: str, table: dict):
+def _diagnose(tmp_path, kind: str, table: dict, rig: dict = RIG):
     """Add the noise, write CSV and experiment file (base model: SUSPENSION), run the search."""
     rng = np.random.default_rng(7)
     column = "displacement_m" if kind == "free_decay" else "force_N"
@@ -69,7 +69,7 @@ def _diagnose(tmp_path, kind: str, table: dict):
     exp = {
         "kind": kind,
         "data": "m.csv",
-        "rig": RIG,
+        "rig": rig,
         "suspension": SUSPENSION,
         "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
     }
@@ -123,4 +123,18 @@ def test_free_decay_nothing_hidden_from_another_simulator(tmp_path):
     outcome = _diagnose(
         tmp_path, "free_decay", {"time_s": t, "displacement_m": _karnopp_decay(SUSPENSION, t)}
     )
+    assert outcome.verdict == "nothing_missing"
+
+
+@pytest.mark.slow
+def test_free_decay_nothing_hidden_coarse_other_simulator(tmp_path):
+    """Negative control with the other simulator's own numerical error: first order at
+    50 µs, released at 50 N / 38 mm (the synthetic data's rig). Every parameter absorbs the
+    small mismatch about equally (measured: stiffness, preload, quadratic and viscous
+    damping within ΔBIC −82 … −75, K 999.90 N/m) and the best closes 30 % of a gap below the
+    noise-estimate resolution, so none is named (search._unresolved_gap_objection)."""
+    rig = {"mass_kg": 0.8, "static_load_N": 50.0, "initial_compression_m": 0.038}
+    t = np.arange(0, 3.0, 2e-3)
+    decay = _karnopp_decay(SUSPENSION, t, h=5e-5, rig=rig)
+    outcome = _diagnose(tmp_path, "free_decay", {"time_s": t, "displacement_m": decay}, rig)
     assert outcome.verdict == "nothing_missing"
