@@ -254,6 +254,15 @@ def print_table(table: pd.DataFrame) -> None:
     """Print the per-label summary and the success share per kind and group."""
     pd.set_option("display.width", 200)
     pd.set_option("display.max_colwidth", 60)
+    groups = ["single", "control", "pair", "out_of_library"]
+    kinds = list(dict.fromkeys(table["kind"]))  # as they come; merged files keep their order
+    table = table.sort_values(
+        ["kind", "group"],
+        key=lambda col: col.map(
+            {k: i for i, k in enumerate(kinds if col.name == "kind" else groups)}
+        ),
+        kind="stable",
+    )
     print()
     print(summarise(table).to_string(float_format=lambda x: f"{x:.0f}"))
     by_group = table.groupby(["kind", "group"])["ok"].mean() * 100
