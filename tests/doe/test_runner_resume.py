@@ -102,14 +102,11 @@ def test_resume_after_kill_9_runs_exactly_the_missing_runs(tmp_path, monkeypatch
     assert list(resumed.status) == ["ok"] * N_RUNS
 
 
-RUN_SLEEP_S = 60.0
-
-
 @pytest.mark.slow
 def test_ctrl_c_stops_the_batch_and_its_worker_processes(tmp_path):
     count_dir = tmp_path / "count"
     count_dir.mkdir()
-    batch = start_batch(tmp_path / "cache", count_dir, RUN_SLEEP_S)
+    batch = start_batch(tmp_path / "cache", count_dir, 30.0)
     try:
         deadline_s = time.monotonic() + 60.0
         while len(workers_of(count_dir)) < 2 or len(list(count_dir.iterdir())) < 2:
@@ -117,10 +114,7 @@ def test_ctrl_c_stops_the_batch_and_its_worker_processes(tmp_path):
             assert time.monotonic() < deadline_s, "workers did not start"
             time.sleep(0.01)
         batch.send_signal(signal.SIGINT)
-        # exiting well before the runs' sleep ends shows the workers were stopped, not
-        # awaited; half the sleep leaves room for a loaded machine (10 s of a 30 s sleep
-        # was missed with the two cores running three CPU-bound processes)
-        _, stderr = batch.communicate(timeout=0.5 * RUN_SLEEP_S)
+        _, stderr = batch.communicate(timeout=10.0)
     finally:
         batch.kill()
         batch.wait()
