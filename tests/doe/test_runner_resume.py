@@ -20,7 +20,12 @@ FNS_DIR = str(Path(runner_fns.__file__).parent)
 N_RUNS = 16
 RUNS = [{"i": i, "sleep_s": 0.15} for i in range(N_RUNS)]
 
+# The batch starts with the Ctrl-C disposition a shell gives (SIGINT unblocked, Python's
+# handler), whatever the pytest process passed on.
 BATCH_SCRIPT = f"""
+import signal
+signal.pthread_sigmask(signal.SIG_UNBLOCK, {{signal.SIGINT}})
+signal.signal(signal.SIGINT, signal.default_int_handler)
 import runner_fns, sys
 from panto_doe.doe.runner import run_batch
 if __name__ == "__main__":
