@@ -118,13 +118,20 @@ def test_forward_selection_pairs_a_masked_effect_with_the_best_single():
     assert abs(outcome.chosen.result.values["b"] - 0.8) < 0.01
 
 
+SIGMA = 0.05
+#: a sine of 0.3 σ RMS: below the 0.52 σ the noise estimate resolves on 2000 samples
+#: (search.noise_resolution)
+G_AMPLITUDE = np.sqrt(2) * 0.3 * SIGMA
+G_SHAPE = np.sin(2 * np.pi * 0.3 * T_S)
+
+
 def _below_resolution_outcome(b_direction: np.ndarray):
-    """A structured residual of 0.3 σ RMS (below the 0.52 σ the noise estimate resolves on
-    2000 samples, search.noise_resolution), which effect a reproduces exactly. The noise
-    level is given (σ, not estimated), so the closure is exact and only the rival rule acts."""
+    """A structured residual G_AMPLITUDE · G_SHAPE below the noise-estimate resolution,
+    which effect a reproduces exactly. The noise level is given (σ, not estimated), so the
+    closure is exact and only the rival rule acts."""
     rng = np.random.default_rng(5)
-    sigma = 0.05
-    g = np.sqrt(2) * 0.3 * sigma * np.sin(2 * np.pi * 0.3 * T_S)
+    sigma = SIGMA
+    g = G_AMPLITUDE * G_SHAPE
     library = (A, B)
     problem = Problem(
         kind="toy",
@@ -148,7 +155,7 @@ def test_below_resolution_gap_named_only_when_one_effect_has_its_signature():
 def test_below_resolution_gap_absorbed_by_two_effects_is_nothing_missing():
     # b's shape is a's with 2 % of another shape mixed in: both absorb the residual about
     # equally (ΔBIC within the margin), as any parameter absorbs a small simulator mismatch
-    g_like = np.sin(2 * np.pi * 0.3 * T_S) + 0.02 * np.cos(2 * np.pi * 4.3 * T_S)
-    outcome = _below_resolution_outcome(np.sqrt(2) * 0.3 * 0.05 * g_like)
+    g_like = G_SHAPE + 0.02 * np.cos(2 * np.pi * 4.3 * T_S)
+    outcome = _below_resolution_outcome(G_AMPLITUDE * g_like)
     assert outcome.verdict == "nothing_missing"
     assert "nearly as well" in outcome.notes[0]
