@@ -22,7 +22,7 @@ from panto_doe.doe import (
 )
 from panto_doe.doe.analysis.factorial import dumps_strict, estimable_pairs
 from panto_doe.doe.analysis.verdict import pooling_check, short_aliases, term_verdicts
-from panto_doe.doe.designs import fractional_factorial
+from panto_doe.doe.designs import fold_over, fractional_factorial
 from panto_doe.doe.plots import new_figure, place_labels
 
 DATA = Path(__file__).parent / "data"
@@ -212,3 +212,52 @@ def test_place_labels_never_overlap():
     for i, a in enumerate(boxes):
         for b in boxes[i + 1 :]:
             assert not a.overlaps(b)
+
+
+def _fold_case(names: list[str], generators: list[str], truth, seed: int):
+    """A fraction with a known response (truth of the coded columns) and small noise."""
+    design = fractional_factorial([Factor(n, 0, 1) for n in names], generators=generators)
+    data = design.coded[names].copy()
+    data["y"] = truth(data) + np.random.default_rng(seed).normal(0, 0.1, len(data))
+    return design, data
+
+
+def _low_order_aliases(data: pd.DataFrame, names: list[str], term: str) -> list[str]:
+    table = factorial_effects(data, names, "y").table.set_index("term")
+    words = short_aliases(str(table.loc[term, "aliases"]) if term in table.index else "", 2)
+    return [w for w in words.split("; ") if w and "longer" not in w]
+
+
+def test_resolution_iii_active_main_effect_suggests_the_full_fold_over_that_frees_it():
+    names = list("ABCDE")  # 2^(5-2), D = AB, E = AC: A is aliased with B:D and C:E
+    design, data = _fold_case(names, ["D=AB", "E=AC"], lambda d: 10 + 5 * d["A"], seed=3)
+    result = verdicts_of(data, names, "y", anova=False)
+    assert "A" in result.active
+    text = next(s for s in result.sentences if s.startswith("Active contrasts"))
+    assert "full fold-over" in text
+    assert _low_order_aliases(data, names, "A")  # aliased before
+    folded = fold_over(design)
+    both = folded.coded[names].assign(y=lambda d: 10 + 5 * d["A"])
+    assert _low_order_aliases(both, names, "A") == []  # the suggested runs free A
+
+
+def test_resolution_iv_aliased_interaction_suggests_folding_on_one_factor():
+    names = list("ABCDEF")  # 2^(6-2), E = ABC, F = BCD: A:B = C:E, ...
+    truth = lambda d: 10 + 4 * d["A"] + 3 * d["A"] * d["B"]  # noqa: E731
+    design, data = _fold_case(names, ["E=ABC", "F=BCD"], truth, seed=4)
+    result = verdicts_of(data, names, "y", anova=False)
+    assert "A:B" in result.active
+    text = next(s for s in result.sentences if s.startswith("Active contrasts"))
+    factor = re.search(r"folding on (\w+) ", text).group(1)
+    assert _low_order_aliases(data, names, "A:B")
+    full = fold_over(design).coded[names].assign(y=truth)
+    # a full fold-over leaves a resolution IV design's interaction chains as they were
+    assert _low_order_aliases(full, names, "A:B") == _low_order_aliases(data, names, "A:B")
+    folded = fold_over(design, factor).coded[names].assign(y=truth)
+    assert _low_order_aliases(folded, names, "A:B") == []
+
+
+def test_no_fold_over_suggestion_for_a_full_factorial():
+    data = read("montgomery_example_6_2.csv")
+    result = verdicts_of(data, list("ABCD"), "filtration_rate_gal_per_h")
+    assert not any(s.startswith("Active contrasts") for s in result.sentences)

@@ -304,21 +304,9 @@ def term_verdicts(
             "The verdict is Lenth's: the ANOVA pooled what Lenth calls inactive, so it adds "
             "no independent test."
         )
-    chains = [a for a in table.get("aliases", pd.Series(dtype=str)).fillna("") if a]
-    aliased_active = [
-        t
-        for t in active
-        if any(
-            len(a.lstrip("+-").split(":")) <= 2
-            for a in _alias_list(table.loc[table["term"] == t, "aliases"].fillna("").iloc[0])
-        )
-    ]
-    if chains and aliased_active:
-        sentences.append(
-            f"Active contrasts {_names(aliased_active)} are aliased with other main effects or "
-            "two-factor interactions: a fold-over (all signs reversed, or one factor's) or "
-            "runs that separate the chain are needed before naming the cause."
-        )
+    suggestion = fold_over_suggestion(table, active)
+    if suggestion:
+        sentences.append(suggestion)
     sentences.append(f"Verdict rule: {rule_text}.")
 
     labels = []
@@ -376,6 +364,68 @@ def _no_anova() -> AnovaResult:
         fitted=np.array([]),
         residuals=np.array([]),
         coefficients=pd.DataFrame(),
+    )
+
+
+def _factors_of(word: str) -> frozenset[str]:
+    return frozenset(word.lstrip("+-").split(":"))
+
+
+def fold_over_suggestion(table: pd.DataFrame, active: list[str]) -> str | None:
+    """The fold-over that separates active contrasts from their low-order aliases, in words.
+
+    Two effects are aliased through the defining word that is their product (the symmetric
+    difference of their factors). Reversing the signs of a factor in a second fraction
+    removes every defining word that contains it, so:
+
+    * an active main effect aliased with a two-factor interaction (resolution III): the full
+      fold-over (all signs reversed) removes every odd-length word and frees all main
+      effects from two-factor interactions (Montgomery 2013, Section 8.6);
+    * only two-factor interactions aliased with each other (resolution IV, where a full
+      fold-over changes nothing for them): fold on the one factor whose words separate the
+      most (active contrast, alias) pairs (Montgomery 2013, Section 8.7).
+
+    Parameters
+    ----------
+    table
+        Effects with ``term`` and ``aliases`` columns (``"+K:S; -C:F:P"`` lists).
+    active
+        Terms the verdict calls active.
+
+    Returns
+    -------
+    The suggestion, or None when no active contrast has an alias of at most two factors.
+    """
+    if "aliases" not in table:
+        return None
+    aliases = dict(zip(table["term"], table["aliases"].fillna(""), strict=True))
+    pairs = [
+        (term, word.lstrip("+-"))
+        for term in active
+        for word in _alias_list(str(aliases.get(term, "")))
+        if len(_factors_of(word)) <= 2
+    ]
+    if not pairs:
+        return None
+    named = _names(sorted({t for t, _ in pairs}, key=lambda t: (t.count(":"), t)))
+    if any(":" not in term for term, _ in pairs):
+        how = (
+            "a full fold-over (a second fraction with all signs reversed) separates every "
+            "main effect from the two-factor interactions"
+        )
+    else:
+        words = [_factors_of(t) ^ _factors_of(a) for t, a in pairs]
+        factors = sorted(set().union(*words))
+        best = max(factors, key=lambda f: (sum(f in w for w in words), -factors.index(f)))
+        freed = [f"{t} from {a}" for (t, a), w in zip(pairs, words, strict=True) if best in w]
+        how = (
+            f"folding on {best} (a second fraction with only {best}'s signs reversed) "
+            f"separates {', '.join(freed)}; a full fold-over would not separate "
+            "two-factor interactions from each other"
+        )
+    return (
+        f"Active contrasts {named} are aliased with other main effects or two-factor "
+        f"interactions, so the cause cannot be named from these runs: {how}."
     )
 
 
