@@ -287,3 +287,15 @@ def test_lack_of_fit_splits_the_residual_and_detects_a_cubic_term():
         table.loc["Residual", "sum_sq"]
     )
     assert table.loc["Lack of fit", "p"] < 1e-3  # 3 a^3 against noise sd 0.05
+
+
+def test_residual_histogram_of_a_nine_run_ccd_shows_its_shape():
+    from panto_doe.doe.plots import residual_bins
+
+    # residuals of the shipped ccd_C_F_220kmh study (sum_std_N, N, to 0.01): ⌊√9⌋ = 3 bins held
+    # 3 residuals each, one flat block
+    resid = np.array([1.19, 0.55, -0.08, -0.72, -0.69, 0.22, -1.13, 0.66, 0.0])
+    assert residual_bins(9) == 5  # Sturges: ⌈log₂ 9⌉ + 1
+    counts, _ = np.histogram(resid, bins=residual_bins(len(resid)))
+    assert len(set(counts)) > 1
+    assert len(set(np.histogram(resid, bins=3)[0])) == 1  # the old rule's single block

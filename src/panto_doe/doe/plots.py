@@ -337,6 +337,12 @@ def interaction_plot(
     return save_figure(fig, stem)
 
 
+def residual_bins(n: int) -> int:
+    """Sturges' rule, ⌈log₂ n⌉ + 1 bins for n values (5 for the 9 runs of a two-factor CCD;
+    the former ⌊√n⌋ gave 3 equal bins of 3 there, drawn as one block)."""
+    return int(np.ceil(np.log2(max(n, 1)))) + 1
+
+
 def residual_plots(
     anova: AnovaResult,
     stem: str | Path,
@@ -344,7 +350,11 @@ def residual_plots(
     *,
     unit: str | None = None,
 ) -> list[Path]:
-    """Normal probability plot, residuals vs fitted, histogram, residuals vs run order."""
+    """Normal probability plot, residuals vs fitted, histogram, residuals vs run order.
+
+    The histogram has :func:`residual_bins` bins with outlined bars: equal neighbouring
+    counts stay visible as separate bins instead of merging into one block.
+    """
     from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
 
     resid, fitted = anova.residuals, anova.fitted
@@ -356,7 +366,7 @@ def residual_plots(
     axes[0, 1].plot(fitted, resid, "o")
     axes[0, 1].axhline(0.0, color="grey", lw=0.8)
     axes[0, 1].set(xlabel=f"fitted{u}", ylabel=f"residual{u}", title="Residuals vs fitted")
-    axes[1, 0].hist(resid, bins=max(3, int(np.sqrt(len(resid)))))
+    axes[1, 0].hist(resid, bins=residual_bins(len(resid)), edgecolor="black", linewidth=0.8)
     axes[1, 0].set(xlabel=f"residual{u}", title="Histogram")
     order = np.arange(1, len(resid) + 1) if run_order is None else np.asarray(run_order)
     axes[1, 1].plot(order, resid, "o")

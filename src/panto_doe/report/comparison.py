@@ -11,7 +11,9 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from panto_doe.report.figures import FIGURE_SIZE_IN, save_figure
-from panto_doe.report.html import _image, _table, write_page
+from panto_doe.report.page import image as _image
+from panto_doe.report.page import table as _table
+from panto_doe.report.page import write_page
 
 
 def runs_scatter_figure(runs: pd.DataFrame, labels: list[str]) -> Figure:

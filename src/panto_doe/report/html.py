@@ -10,11 +10,9 @@ embedded as base64 data URIs, so the file can be mailed on its own.
 
 from __future__ import annotations
 
-import base64
 import html
 import json
 from datetime import UTC, datetime
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +22,10 @@ from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
 from panto_doe.report import figures
 from panto_doe.report.criteria import criteria_table
+from panto_doe.report.optimization import desirability_section, ridge_section
+from panto_doe.report.page import image as _image
+from panto_doe.report.page import table as _table
+from panto_doe.report.page import write_page
 from panto_doe.report.reference import (
     REFERENCE_NAME,
     compare_effects,
@@ -33,7 +35,6 @@ from panto_doe.report.reference import (
     typo_note,
 )
 
-REPORT_FILE = "report.html"
 ANALYSIS_ERRORS_FILE = "analysis_errors.txt"
 FIGURES_DIR = "figures"
 #: Files of an analysis folder shown in their own sections (not as generic tables).
@@ -45,6 +46,7 @@ NAMED_ANALYSIS_FILES = (
     "alias_structure.csv",
     "response_surface_coefficients.csv",
     "response_surface_anova.csv",
+    "ridge.csv",
 )
 #: Tables of the results folder itself, shown in their own sections.
 _FOLDER_TABLES = (
@@ -55,35 +57,6 @@ _FOLDER_TABLES = (
     "table3_runs.csv",
 )
 TABLE3_AGREEMENT_FILE = "table3_agreement.json"
-#: Tables longer than this are folded (``<details>``) in the report.
-FOLD_ROWS = 20
-
-
-def _table(frame: pd.DataFrame, caption: str | None = None) -> str:
-    """An HTML table of ``frame`` (cells escaped; numbers to 4 significant digits)."""
-    text = frame.to_html(
-        index=False,
-        escape=True,
-        border=0,
-        na_rep="—",
-        float_format=lambda v: f"{v:.4g}",
-        classes="data",
-    )
-    if caption:
-        text = text.replace("<thead>", f"<caption>{html.escape(caption)}</caption><thead>", 1)
-    text = f'<div class="scroll">{text}</div>'
-    if len(frame) > FOLD_ROWS:
-        return f"<details><summary>{len(frame)} rows (click to show)</summary>{text}</details>"
-    return text
-
-
-def _image(path: Path, alt: str) -> str:
-    """An ``<img>`` with the PNG at ``path`` embedded."""
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return (
-        f'<figure><img alt="{html.escape(alt)}" src="data:image/png;base64,{data}">'
-        f"<figcaption>{html.escape(alt)}</figcaption></figure>"
-    )
 
 
 def _read_csv(path: Path) -> pd.DataFrame | None:
@@ -431,6 +404,8 @@ def _analysis(
     if anova is not None:
         parts.append(_anova_section(anova, summary))
     parts.append(_canonical_section(folder))
+    surface_unit = (_read_json(folder / "response_surface.json") or {}).get("response_unit")
+    parts.append(ridge_section(folder, response, out_dir / FIGURES_DIR, surface_unit))
     for csv in sorted(folder.glob("*.csv")):
         if csv.name in NAMED_ANALYSIS_FILES or csv.name in _FOLDER_TABLES:
             continue
@@ -649,21 +624,7 @@ def build_report(out_dir: Path) -> Path:
             folder = analysis_dir(out_dir, response, responses)
             reference = study.get("reference") == REFERENCE_NAME and response == "sum_std_N"
             sections.append(_analysis(folder, response, reference, out_dir, runs))
+        sections.append(desirability_section(out_dir))
         # after the analyses: the key results read the Table 3 agreement they write
         sections.insert(3, "<h2>Key results</h2>" + _key_results(out_dir))
     return write_page(out_dir, f"{study['name']} — panto_doe report", sections)
-
-
-def write_page(out_dir: Path, title: str, sections: list[str]) -> Path:
-    """Write ``out_dir/report.html``: the sections in the project's page and style."""
-    style = (
-        resources.files("panto_doe.report")
-        .joinpath("templates/report.css")
-        .read_text(encoding="utf-8")
-    )
-    page = (
-        '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
-        f"<title>{html.escape(title)}</title>"
-        f"<style>{style}</style></head><body>{''.join(sections)}</body></html>\n"
-    )
-    return atomic_write_text(out_dir / REPORT_FILE, page)

@@ -16,7 +16,6 @@ import pandas as pd
 
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
-from panto_doe.study.binding import to_factor
 from panto_doe.study.checks import ANALYSES_FOR
 from panto_doe.study.loading import LoadedStudy
 
@@ -74,14 +73,12 @@ def _factorial(loaded: LoadedStudy, table: Path, response: str, folder: Path) ->
 
 
 def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
-    from panto_doe.doe.analysis import fit_response_surface
     from panto_doe.doe.analysis.factorial import dumps_strict
     from panto_doe.doe.plots import PlotLabels, contour_plot, residual_plots
+    from panto_doe.study.optimize import surfaces_of, write_ridge
 
     factors = [f.name for f in loaded.study.factors]
-    doe_factors = [to_factor(f) for f in loaded.study.factors]  # levels → low/high
-    bounds = {f.name: (float(f.low), float(f.high)) for f in doe_factors}
-    surface = fit_response_surface(runs, factors, response, bounds=bounds)
+    surface = surfaces_of(loaded, runs, [response])[response]
     ok = runs.loc[np.isfinite(pd.to_numeric(runs[response], errors="coerce")), factors]
     runs_coded = surface.to_coded(ok.to_numpy(dtype=float))
     canonical = surface.canonical(runs_coded)
@@ -113,6 +110,7 @@ def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, fo
             surface, folder / f"contour_{a}_{b}", pair=(a, b), labels=labels, runs_coded=runs_coded
         )
     residual_plots(surface.anova, folder / "response_surface_residuals", unit=unit)
+    write_ridge(surface, canonical["region_radius_coded"], folder)
 
 
 def _sensitivity(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
@@ -159,6 +157,10 @@ def analyse(loaded: LoadedStudy, out_dir: Path, *, runs_failed: bool = False) ->
                 f"{out_dir / RUNS_FILE}",
                 allowed="analysis models and pooling that fit the design",
             ) from None
+    if "response_surface" in models and not problems:
+        from panto_doe.study.optimize import write_desirability
+
+        write_desirability(loaded, runs, out_dir)
     errors_file = out_dir / ANALYSIS_ERRORS_FILE
     if problems:
         atomic_write_text(errors_file, "\n".join(problems) + "\n")

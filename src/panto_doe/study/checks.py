@@ -377,6 +377,40 @@ def _check_analysis(study: Study, problems: _Problems) -> None:
             )
 
 
+def _check_optimize(study: Study, problems: _Problems) -> None:
+    """The ``analysis.optimize`` goals: known responses, once each, limits in order."""
+    from panto_doe.doe.analysis.desirability import Goal
+
+    optimize = study.analysis.optimize
+    if optimize is None:
+        return
+    where = ("analysis", "optimize")
+    models = study.analysis.models
+    if models is None:
+        models = ANALYSES_FOR[study.design.type][:1]
+    if "response_surface" not in models:
+        problems.add(
+            where,
+            "optimize needs response surfaces",
+            "analysis.models with response_surface (ccd, box_behnken, lhs, full_factorial)",
+        )
+    seen: set[str] = set()
+    for index, spec in enumerate(optimize.goals):
+        at = (*where, "goals", index)
+        if spec.response not in study.responses or spec.response in seen:
+            problems.add(
+                (*at, "response"),
+                "unknown response" if spec.response not in seen else "response listed twice",
+                "one of the study's responses, once: " + ", ".join(study.responses),
+                spec.response,
+            )
+        seen.add(spec.response)
+        try:
+            Goal(spec.response, spec.goal, spec.low, spec.high, spec.target, spec.weight)
+        except InputError as error:
+            problems.add((*at, error.field or ""), error.message, error.allowed or "", error.value)
+
+
 def _check_execution(study: Study, problems: _Problems) -> None:
     execution = study.execution
     if execution.scheduler is not None and execution.backend != "dask":
@@ -504,6 +538,7 @@ def check_study(
     _check_size(study, options, problems)
     _check_responses(study, metric_names, problems)
     _check_analysis(study, problems)
+    _check_optimize(study, problems)
     _check_execution(study, problems)
     _check_reference(study, problems)
     problems.raise_any()

@@ -39,6 +39,7 @@ ANALYSIS_FILES = (
     "response_surface_coefficients.csv",
     "response_surface_anova.csv",
     "response_surface.json",
+    "ridge.csv",
     "sensitivity.csv",
     "verdicts.csv",
     "verdict.json",
@@ -71,11 +72,12 @@ STUDY_FILES = (
     "table3_comparison.csv",
     "table3_runs.csv",
     "table3_agreement.json",
+    "desirability.json",
 )
 #: Written by the report in ``figures/``.
 REPORT_FIGURES = tuple(
     f"{stem}.{fmt}"
-    for stem in ("speed_sweep", "sigma_ratio", "table3", "table3_runs", "sensitivity_*")
+    for stem in ("speed_sweep", "sigma_ratio", "table3", "table3_runs", "sensitivity_*", "ridge_*")
     for fmt in _FIGURE_FORMATS
 )
 #: Cache entries: sha256 hex key + .json (doe.cache).

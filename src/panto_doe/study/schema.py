@@ -252,13 +252,43 @@ class PoolingSpec(StrictModel):
     order: int = Field(default=3, ge=2, le=10, description="interaction order ≥ 2")
 
 
+class GoalSpec(StrictModel):
+    """The desirability of one response (Derringer & Suich 1980)."""
+
+    response: str = Field(min_length=1, description="one of the study's responses")
+    goal: Literal["maximize", "minimize", "target"] = Field(
+        description="maximize, minimize or target"
+    )
+    low: float = Field(description="lower limit (d = 0 below it for maximize and target)")
+    high: float = Field(description="upper limit (d = 0 above it for minimize and target)")
+    target: float | None = Field(
+        default=None, description="only for goal target: low < target < high"
+    )
+    weight: float = Field(default=1.0, gt=0, le=10, description="exponent of d, 0 < weight ≤ 10")
+
+
+class OptimizeSpec(StrictModel):
+    """Several responses at once: desirability goals and the region searched."""
+
+    goals: list[GoalSpec] = Field(min_length=1, description="a list of {response, goal, low, high}")
+    region: Literal["design", "cube"] = Field(
+        default="design",
+        description="design (the factor ranges within the runs' largest distance from the "
+        "centre) or cube (the factor ranges)",
+    )
+
+
 class AnalysisSpec(StrictModel):
-    """Which analyses to run (default: those that fit the design) and the pooling rule."""
+    """Which analyses to run (default: those that fit the design), the pooling rule and the
+    multi-response optimisation of response surfaces."""
 
     models: list[AnalysisModel] | None = Field(
         default=None, description="effects, anova, response_surface, sensitivity"
     )
     pooling: PoolingSpec = Field(default_factory=PoolingSpec, description="{rule, order}")
+    optimize: OptimizeSpec | None = Field(
+        default=None, description="{goals: [{response, goal, low, high, target, weight}], region}"
+    )
 
 
 class ExecutionSpec(StrictModel):
