@@ -234,7 +234,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     simulate.add_argument("--out", required=True, help="output folder")
 
-    analyze = command("analyze", "analyse any design table (effects, Lenth, ANOVA, plots)")
+    analyze = command(
+        "analyze",
+        "analyse any two-level design table (effects, verdicts, Lenth, ANOVA, plots) and write "
+        "report.html; factor columns numeric or two text levels (alphabetical: first is low)",
+    )
     analyze.add_argument("table", help="CSV with one row per run")
     analyze.add_argument("--factors", type=_factor_list, required=True, help="e.g. A,B,C")
     analyze.add_argument("--response", required=True, help="response column")

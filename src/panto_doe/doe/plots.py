@@ -81,11 +81,15 @@ class PlotLabels:
         of the coded −1/+1 (0 → the midpoint).
     response_unit
         Unit of the response (``"N"``).
+    text_levels
+        (low, high) text levels of a categorical factor (``{"wear": ("new", "worn")}``),
+        shown at its coded −1/+1 instead of numbers.
     """
 
     units: Mapping[str, str] = field(default_factory=dict)
     natural: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     response_unit: str | None = None
+    text_levels: Mapping[str, tuple[str, str]] = field(default_factory=dict)
 
     def factor(self, name: str) -> str:
         """``"C [Ns/m]"`` (or ``"C"`` without a unit)."""
@@ -104,10 +108,16 @@ class PlotLabels:
         low, high = self.natural[name]
         return (low + high) / 2.0 + float(coded) * (high - low) / 2.0
 
+    def tick(self, name: str, coded: float) -> str:
+        """Tick label of a level: its text level, or its natural value."""
+        if name in self.text_levels and coded in (-1.0, 1.0):
+            return self.text_levels[name][int(coded > 0)]
+        return f"{self.level(name, coded):g}"
+
     def level_text(self, name: str, coded: float) -> str:
-        """``"K = 950 N/m"``."""
+        """``"K = 950 N/m"`` (``"wear = worn"`` for a text level)."""
         unit = self.units.get(name) if name in self.natural else None
-        return f"{name} = {self.level(name, coded):g}" + (f" {unit}" if unit else "")
+        return f"{name} = {self.tick(name, coded)}" + (f" {unit}" if unit else "")
 
 
 def place_labels(
@@ -283,7 +293,7 @@ def main_effects_plot(
         means = data.groupby(name)[response].mean()
         x = [labels.level(name, c) for c in means.index]
         ax.plot(x, means.to_numpy(), "o-")
-        ax.set_xticks(x, [f"{v:g}" for v in x])
+        ax.set_xticks(x, [labels.tick(name, c) for c in means.index])
         ax.axhline(data[response].mean(), color="grey", lw=0.8, ls="--")
         ax.set_xlabel(labels.factor(name))
     for row in axes:
@@ -324,7 +334,7 @@ def interaction_plot(
             means = group.groupby(a)[response].mean()
             x = [labels.level(a, c) for c in means.index]
             ax.plot(x, means.to_numpy(), "o-", label=labels.level_text(b, level))
-            ax.set_xticks(x, [f"{v:g}" for v in x])
+            ax.set_xticks(x, [labels.tick(a, c) for c in means.index])
         ax.set_xlabel(labels.factor(a))
         ax.set_title((titles or {}).get((a, b), f"{a}:{b}"), fontsize=8)
         ax.legend(fontsize=7)

@@ -146,15 +146,21 @@ def simulate(
 
 
 def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: str | Path) -> Path:
-    """Analyse any design table (see :func:`panto_doe.doe.analysis.analyze_table`)."""
+    """Analyse any design table (see :func:`panto_doe.doe.analysis.analyze_table`) and
+    write its ``report.html`` (the analysis sections of a study's report)."""
     from panto_doe.doe.analysis import analyze_table
+    from panto_doe.study.analysis import response_unit
 
     table = Path(table_csv)
     if table.is_dir():
         raise InputError("is a folder, not a file", file=str(table), allowed="a CSV file")
     if not table.is_file():
         raise InputError("file not found", file=str(table), allowed="an existing CSV file")
-    analyze_table(table, list(factors), response, output_folder(out))
+    folder = output_folder(out)
+    analyze_table(table, list(factors), response, folder, response_unit=response_unit(response))
+    from panto_doe.report.table_report import build_table_report
+
+    build_table_report(Path(folder), table, response)
     return Path(out)
 
 

@@ -70,7 +70,7 @@ class FactorialAnalysis:
     effects: EffectsResult
     lenth: LenthResult
     anova: AnovaResult
-    coding: dict[str, dict[str, float | bool]] = field(default_factory=dict)
+    coding: dict[str, dict[str, float | bool | list[str]]] = field(default_factory=dict)
     source: str | None = None
     alpha: float = 0.05
 
@@ -84,6 +84,34 @@ class FactorialAnalysis:
         table["active_me"] = table["abs_effect"] > self.lenth.me
         table["active_sme"] = table["abs_effect"] > self.lenth.sme
         return table
+
+
+def _text_levels(data: pd.DataFrame, name: str, source: str | None) -> tuple[str, str] | None:
+    """The two text levels of a categorical factor column in alphabetical order (None for a
+    numeric column); any other number of text levels is refused."""
+    if name not in data or pd.api.types.is_numeric_dtype(data[name]):
+        return None
+    given = data[name].dropna()
+    if given.empty or pd.to_numeric(given, errors="coerce").notna().all():
+        return None
+    if len(given) < len(data):
+        raise InputError(
+            "empty factor setting",
+            file=source,
+            line=int(np.flatnonzero(data[name].isna())[0]) + 2,
+            field=name,
+            allowed="a level in every row",
+        )
+    levels = sorted({str(v).strip() for v in given})
+    if len(levels) != 2:
+        raise InputError(
+            f"a text factor needs exactly two levels, found {len(levels)}",
+            file=source,
+            field=name,
+            value=levels[:6],
+            allowed="two text levels (e.g. new, worn) or numbers",
+        )
+    return levels[0], levels[1]
 
 
 def _numeric_column(data: pd.DataFrame, name: str, source: str | None) -> pd.Series:
@@ -111,7 +139,7 @@ def code_two_level(
     *,
     coded: bool | None = None,
     source: str | None = None,
-) -> tuple[pd.DataFrame, dict[str, dict[str, float | bool]]]:
+) -> tuple[pd.DataFrame, dict[str, dict[str, float | bool | list[str]]]]:
     """Return a copy of ``data`` with the factor columns coded −1/0/+1, and the coding used.
 
     Parameters
@@ -123,8 +151,13 @@ def code_two_level(
     if not factors:
         raise InputError("no factors given", file=source, field="factors", value=[])
     out = data.copy()
-    coding: dict[str, dict[str, float | bool]] = {}
+    coding: dict[str, dict[str, float | bool | list[str]]] = {}
     for name in factors:
+        text = _text_levels(data, name, source)
+        if text is not None:  # two text levels: alphabetical order, the first is low (−1)
+            out[name] = np.where(data[name].astype(str).str.strip() == text[0], -1.0, 1.0)
+            coding[name] = {"coded_input": False, "low": -1.0, "high": 1.0, "levels": list(text)}
+            continue
         values = _numeric_column(data, name, source)
         if values.isna().any():
             row = int(np.flatnonzero(values.isna())[0])
@@ -470,9 +503,12 @@ def write_analysis(
     natural = {
         name: (float(c["low"]), float(c["high"]))
         for name, c in result.coding.items()
-        if not c.get("coded_input")
+        if not c.get("coded_input") and "levels" not in c
     }
-    labels = PlotLabels(units=dict(units or {}), natural=natural, response_unit=response_unit)
+    text = {n: tuple(c["levels"]) for n, c in result.coding.items() if "levels" in c}
+    labels = PlotLabels(
+        units=dict(units or {}), natural=natural, response_unit=response_unit, text_levels=text
+    )
     pairs, titles = estimable_pairs(effects)
     term_labels = {
         t: (f"{t} = " + " = ".join(titles[tuple(t.split(":"))].split(" = ")[1:]))

@@ -1,0 +1,63 @@
+"""``panto-doe analyze`` writes the study report's analysis sections as report.html and
+takes text (categorical, two-level) factor levels."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import itertools
+import json
+from pathlib import Path
+
+import pandas as pd
+
+from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, main
+
+
+def _run(argv: list[str]) -> tuple[int, str]:
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(argv)
+    assert "Traceback" not in err.getvalue()
+    return code, err.getvalue()
+
+
+def _wear_table(path: Path) -> pd.DataFrame:
+    """A 2^3 in a text factor (wear new/worn), a natural one (C in Ns/m) and a coded one."""
+    rows = []
+    for wear, c, k in itertools.product(["worn", "new"], [1.0, 10.0], [-1, 1]):
+        y = 20 + (6 if wear == "worn" else 0) - 0.5 * c + k + (2 if wear == "worn" and c > 5 else 0)
+        rows.append({"wear": wear, "C": c, "K": k, "y_N": y})
+    frame = pd.DataFrame(rows)
+    frame.to_csv(path, index=False)
+    return frame
+
+
+def test_analyze_writes_the_html_report_with_text_levels(tmp_path: Path) -> None:
+    table = tmp_path / "wear.csv"
+    frame = _wear_table(table)
+    out = tmp_path / "out"
+    argv = ["analyze", str(table), "--factors", "wear,C,K", "--response", "y_N", "--out", str(out)]
+    code, err = _run(argv)
+    assert code == EXIT_OK, err
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["coding"]["wear"]["levels"] == ["new", "worn"]  # alphabetical: new is −1
+    effects = pd.read_csv(out / "effects.csv").set_index("term")["effect"]
+    by_wear = frame.groupby("wear")["y_N"].mean()
+    assert effects["wear"] == by_wear["worn"] - by_wear["new"]  # 7.0: exact in binary
+    page = (out / "report.html").read_text(encoding="utf-8")
+    for section in ("<h2>Factors</h2>", "<h2>Runs</h2>", "Analysis of y_N", "Verdict rule"):
+        assert section in page, section
+    assert "y_N: main effects" in page  # the plots are embedded like a study's
+    assert page.count("data:image/png;base64,") >= 4
+
+
+def test_analyze_refuses_three_text_levels(tmp_path: Path) -> None:
+    table = tmp_path / "wear.csv"
+    frame = _wear_table(table)
+    frame.loc[0, "wear"] = "broken"
+    frame.to_csv(table, index=False)
+    argv = ["analyze", str(table), "--factors", "wear,C,K", "--response", "y_N", "--out", "o"]
+    code, err = _run(argv)
+    assert code == EXIT_BAD_INPUT
+    assert "wear" in err and "two text levels" in err and "broken" in err
