@@ -19,6 +19,7 @@ import argparse
 import sys
 import traceback
 from collections.abc import Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from panto_doe.errors import InputError
@@ -47,6 +48,7 @@ examples:
   panto-doe simulate --param-set corrected_model.yaml --set head_suspension.friction_N=0.5 \\
       --speed 200 --out results/corrected
   panto-doe analyze lab.csv --factors A,B,C --response y --out results/lab
+  panto-doe compare results/larsson_drugge_table3 results/larsson_drugge_table3_fe --out results/cmp
   panto-doe discrepancy data/experiments/free_decay_friction.yaml --out results/decay
   panto-doe discrepancy free_decay_friction --out results/decay   # a shipped example
 
@@ -255,9 +257,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     en50318.add_argument("--out", required=True, help="output folder")
 
-    compare = command("compare", "the seed's Table 3 beside several 2^4 results folders")
+    compare = command(
+        "compare",
+        "two results folders side by side (effects with verdicts, ANOVA, key numbers, where "
+        "they differ; with the seed's Table 3 when both are Table 3 studies); one or more "
+        "than two Table 3 folders: the seed's Table 3 beside each",
+    )
     compare.add_argument(
-        "folders", nargs="+", metavar="LABEL=FOLDER", help="e.g. lumped=results/t3 fe=results/t3_fe"
+        "folders",
+        nargs="+",
+        metavar="[LABEL=]FOLDER",
+        help="e.g. results/t3 results/t3_fe, or lumped=results/t3 fe=results/t3_fe "
+        "(default label: the folder's name)",
     )
     compare.add_argument("--out", required=True, help="output folder")
 
@@ -313,6 +324,49 @@ def _simulate(args: argparse.Namespace, quiet: bool) -> int:
         print(f"panto-doe: the run failed: {error}", file=sys.stderr)
         return EXIT_RUNS_FAILED
     _say(quiet, f"timeseries.csv, metrics.json and contact_force.png written to {out_dir}")
+    return EXIT_OK
+
+
+def _compare_labels(items: Sequence[str]) -> dict[str, Path]:
+    """``[LABEL=]FOLDER`` arguments → label → folder (default label: the folder's name)."""
+    folders: dict[str, Path] = {}
+    for item in items:
+        label, sep, folder = item.partition("=")
+        if not sep:
+            label, folder = Path(item).name or item, item
+        if not label or not folder or label in folders:
+            raise InputError(
+                "expected [LABEL=]FOLDER with distinct labels",
+                field="folders",
+                value=item,
+                allowed="e.g. results/larsson_drugge_table3 or fe=results/larsson_drugge_table3_fe",
+            )
+        folders[label] = Path(folder)
+    return folders
+
+
+def _compare(args: argparse.Namespace, quiet: bool) -> int:
+    """``panto-doe compare``: print what differs and where the report is."""
+    from panto_doe.study.side_by_side import compare
+
+    result = compare(_compare_labels(args.folders), Path(args.out))
+    two = result.get("side_by_side") or {}
+    for response, item in two.items():
+        if isinstance(item, dict) and "mean" in item:
+            line = f"{response}: mean " + ", ".join(f"{k} {v:.4g}" for k, v in item["mean"].items())
+            if "sign_flips" in item:
+                line += f"; signs differ: {', '.join(item['sign_flips']) or 'none'}"
+                line += f"; verdicts differ: {', '.join(item['verdict_changes']) or 'none'}"
+            if "per_run" in item:
+                line += f"; per run r = {item['per_run']['pearson_r']:.3f}"
+            _say(quiet, line)
+    for label, s in (result.get("table3") or {}).items():
+        _say(
+            quiet,
+            f"{label} against the seed's Table 3: r = {s['pearson_r']:.3f}, rho = "
+            f"{s['spearman_rho']:.3f}, signs flipped: {', '.join(s['signs_flipped']) or 'none'}",
+        )
+    _say(quiet, f"comparison written to {Path(args.out) / 'report.html'}")
     return EXIT_OK
 
 
@@ -395,30 +449,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             )
         return EXIT_OK if result.passed else EXIT_RUNS_FAILED
     if args.command == "compare":
-        from pathlib import Path
-
-        from panto_doe.study.compare import compare_table3
-
-        folders = {}
-        for item in args.folders:
-            label, sep, folder = item.partition("=")
-            if not sep or not label or not folder:
-                raise InputError(
-                    "expected LABEL=FOLDER",
-                    field="folders",
-                    value=item,
-                    allowed="e.g. fe=results/larsson_drugge_table3_fe",
-                )
-            folders[label] = Path(folder)
-        summary = compare_table3(folders, Path(args.out))
-        for label, s in summary.items():
-            _say(
-                quiet,
-                f"{label}: r = {s['pearson_r']:.3f}, rho = {s['spearman_rho']:.3f}, "
-                f"signs flipped: {', '.join(s['signs_flipped']) or 'none'}",
-            )
-        _say(quiet, f"comparison written to {args.out}")
-        return EXIT_OK
+        return _compare(args, quiet)
     if args.command == "analyze":
         out_dir = study.analyze(args.table, args.factors, args.response, args.out)
         _say(quiet, f"analysis written to {out_dir}")

@@ -65,10 +65,10 @@ def _verdicts(summary: dict[str, dict]) -> str:
     return "<ul>" + "".join(items) + "</ul>"
 
 
-def comparison_report(
+def comparison_sections(
     out_dir: Path, runs: pd.DataFrame, effects: pd.DataFrame, summary: dict[str, dict]
-) -> Path:
-    """Write ``report.html`` and the two figures of the comparison into ``out_dir``."""
+) -> list[str]:
+    """The sections of the seed comparison; its two figures are written into ``out_dir``."""
     labels = list(summary)
     scatter = save_figure(runs_scatter_figure(runs, labels), out_dir, "table3_runs")[0]
     bars = save_figure(effects_figure(effects, labels), out_dir, "table3_effects")[0]
@@ -86,4 +86,12 @@ def comparison_report(
         + html.escape(json.dumps(summary, indent=2))
         + "</pre>",
     ]
+    return sections
+
+
+def comparison_report(
+    out_dir: Path, runs: pd.DataFrame, effects: pd.DataFrame, summary: dict[str, dict]
+) -> Path:
+    """Write ``report.html`` and the two figures of the comparison into ``out_dir``."""
+    sections = comparison_sections(out_dir, runs, effects, summary)
     return write_page(out_dir, "Table 3 comparison — panto_doe", sections)

@@ -85,8 +85,20 @@ def _summary(runs: pd.DataFrame, effects: dict[str, float], lenth: dict) -> dict
 
 
 def compare_table3(folders: dict[str, Path], out: Path) -> dict[str, dict]:
-    """Compare the Table 3 studies in ``folders`` (label → results folder) with the seed."""
+    """Compare the Table 3 studies in ``folders`` (label → results folder) with the seed:
+    the tables, ``table3_summary.json`` and ``report.html``."""
     from panto_doe.report.comparison import comparison_report
+
+    summary, runs, effects = table3_tables(folders, out)
+    comparison_report(out, runs, effects, summary)
+    return summary
+
+
+def table3_tables(
+    folders: dict[str, Path], out: Path
+) -> tuple[dict[str, dict], pd.DataFrame, pd.DataFrame]:
+    """Write the seed comparison's tables and summary into ``out``; return (summary, runs,
+    effects) for the report."""
 
     studies = {label: _study(Path(folder)) for label, folder in folders.items()}
     signs = np.array([[1 if (r >> b) & 1 else -1 for b in range(4)] for r in range(16)])
@@ -113,5 +125,4 @@ def compare_table3(folders: dict[str, Path], out: Path) -> dict[str, dict]:
     atomic_write_text(out / "table3_runs.csv", runs.to_csv(index=False))
     atomic_write_text(out / "table3_effects.csv", effects.to_csv(index=False))
     atomic_write_text(out / "table3_summary.json", json.dumps(summary, indent=2) + "\n")
-    comparison_report(out, runs, effects, summary)
-    return summary
+    return summary, runs, effects
