@@ -61,11 +61,15 @@ def _differences(response: str, item: dict[str, Any], labels: list[str]) -> str:
     lines = [
         f"Mean {html.escape(response)}: {a} {mean[a]:.4g}, {b} {mean[b]:.4g} "
         f"({mean[b] - mean[a]:+.3g}).",
-        f"Verdict rule: {a} {html.escape(str(item['rule'][a]))}, "
-        f"{b} {html.escape(str(item['rule'][b]))}; Lenth ME {a} "
-        + " ".join(
-            f"{label} {v:.3g}" if isinstance(v, (int, float)) else f"{label} —"
-            for label, v in item["lenth_me"].items()
+        "Verdict rule: "
+        + "; ".join(
+            f"{k} {html.escape(str(v or '— (no two-level analysis)'))}"
+            for k, v in item["rule"].items()
+        )
+        + "; Lenth ME: "
+        + "; ".join(
+            f"{k} {v:.3g}" if isinstance(v, (int, float)) else f"{k} —"
+            for k, v in item["lenth_me"].items()
         )
         + ".",
     ]
@@ -76,6 +80,13 @@ def _differences(response: str, item: dict[str, Any], labels: list[str]) -> str:
             f"Signs that differ: {_list(item['sign_flips'])}.",
             f"Verdicts that differ: {_list(item['verdict_changes'])}.",
         ]
+    for label, c in (item.get("surface") or {}).items():
+        lines.append(
+            f"Response surface of {html.escape(label)}: {html.escape(str(c['nature']))}; lowest "
+            f"in its region {c['region_minimum']['response']:.4g} at "
+            + ", ".join(f"{k} = {v:.4g}" for k, v in c["region_minimum"]["natural"].items())
+            + "."
+        )
     if "per_run" in item:
         r = item["per_run"]
         lines.append(

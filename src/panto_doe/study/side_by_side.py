@@ -125,6 +125,9 @@ def _differences(
         "rule": {s.label: s.json(response, "verdict.json").get("rule") for s in (a, b)},
         "lenth_me": {s.label: s.json(response, "lenth.json").get("me") for s in (a, b)},
     }
+    surfaces = {s.label: s.json(response, "response_surface.json").get("canonical") for s in (a, b)}
+    if any(surfaces.values()):
+        out["surface"] = {k: v for k, v in surfaces.items() if v}
     if effects is not None:
         both = effects.dropna(subset=[f"{a.label}_effect", f"{b.label}_effect"])
         out["sign_flips"] = both.loc[~both["same_sign"], "term"].tolist()
