@@ -87,12 +87,13 @@ class FactorialAnalysis:
 
 
 def _text_levels(data: pd.DataFrame, name: str, source: str | None) -> tuple[str, str] | None:
-    """The two text levels of a categorical factor column in alphabetical order (None for a
-    numeric column); any other number of text levels is refused."""
+    """The two text levels of a categorical factor column in alphabetical order; None for a
+    column with any number in it (numbers mixed with text are refused by the numeric check,
+    naming the line); any other count of text levels is refused."""
     if name not in data or pd.api.types.is_numeric_dtype(data[name]):
         return None
     given = data[name].dropna()
-    if given.empty or pd.to_numeric(given, errors="coerce").notna().all():
+    if given.empty or pd.to_numeric(given, errors="coerce").notna().any():
         return None
     if len(given) < len(data):
         raise InputError(
