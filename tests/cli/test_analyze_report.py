@@ -3,23 +3,14 @@ takes text (categorical, two-level) factor levels."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import itertools
 import json
 from pathlib import Path
 
 import pandas as pd
+from cli_helpers import run_cli
 
-from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, main
-
-
-def _run(argv: list[str]) -> tuple[int, str]:
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-        code = main(argv)
-    assert "Traceback" not in err.getvalue()
-    return code, err.getvalue()
+from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK
 
 
 def _wear_table(path: Path) -> pd.DataFrame:
@@ -38,7 +29,7 @@ def test_analyze_writes_the_html_report_with_text_levels(tmp_path: Path) -> None
     frame = _wear_table(table)
     out = tmp_path / "out"
     argv = ["analyze", str(table), "--factors", "wear,C,K", "--response", "y_N", "--out", str(out)]
-    code, err = _run(argv)
+    code, _, err = run_cli(argv)
     assert code == EXIT_OK, err
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["coding"]["wear"]["levels"] == ["new", "worn"]  # alphabetical: new is −1
@@ -58,6 +49,6 @@ def test_analyze_refuses_three_text_levels(tmp_path: Path) -> None:
     frame.loc[0, "wear"] = "broken"
     frame.to_csv(table, index=False)
     argv = ["analyze", str(table), "--factors", "wear,C,K", "--response", "y_N", "--out", "o"]
-    code, err = _run(argv)
+    code, _, err = run_cli(argv)
     assert code == EXIT_BAD_INPUT
     assert "wear" in err and "two text levels" in err and "broken" in err

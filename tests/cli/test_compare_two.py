@@ -3,14 +3,13 @@ model as given and with a stiffer head suspension)."""
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+from cli_helpers import run_cli
 
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, main
 
@@ -18,14 +17,6 @@ TINY = Path(__file__).parent / "data" / "tiny_2x2.yaml"
 # two runs of the tiny study (8 simulations and their worker start-ups): ~50 s on the loaded
 # two-core machine
 pytestmark = pytest.mark.slow
-
-
-def _run(argv: list[str]) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main(argv)
-    assert "Traceback" not in err.getvalue()
-    return code, out.getvalue(), err.getvalue()
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +32,7 @@ def two_runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
 def test_two_folders_side_by_side(two_runs: tuple[Path, Path], tmp_path: Path) -> None:
     plain, stiff = two_runs
     out = tmp_path / "cmp"
-    code, printed, err = _run(["compare", str(plain), f"K3000={stiff}", "--out", str(out)])
+    code, printed, err = run_cli(["compare", str(plain), f"K3000={stiff}", "--out", str(out)])
     assert code == EXIT_OK, err
     summary = json.loads((out / "side_by_side.json").read_text(encoding="utf-8"))
     assert summary["labels"] == ["plain", "K3000"]
@@ -69,12 +60,12 @@ def test_two_folders_side_by_side(two_runs: tuple[Path, Path], tmp_path: Path) -
 
 
 def test_one_folder_that_is_not_table3_is_refused(two_runs: tuple[Path, Path]) -> None:
-    code, _, err = _run(["compare", str(two_runs[0]), "--out", "o"])
+    code, _, err = run_cli(["compare", str(two_runs[0]), "--out", "o"])
     assert code == EXIT_BAD_INPUT
     assert "16 runs" in err
 
 
 def test_labels_must_differ(two_runs: tuple[Path, Path]) -> None:
-    code, _, err = _run(["compare", f"a={two_runs[0]}", f"a={two_runs[1]}", "--out", "o"])
+    code, _, err = run_cli(["compare", f"a={two_runs[0]}", f"a={two_runs[1]}", "--out", "o"])
     assert code == EXIT_BAD_INPUT
     assert "distinct labels" in err

@@ -4,29 +4,20 @@ study.lock.yaml and the report (issue 14). No simulation: ``design`` and ``repor
 
 from __future__ import annotations
 
-import contextlib
-import io
 from pathlib import Path
 
 import pytest
 import yaml
+from cli_helpers import run_cli
 
-from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, main
+from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK
 
 TINY = Path(__file__).parent / "data" / "tiny_2x2.yaml"
 
 
-def _cli(argv: list[str]) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
-        code = main(argv)
-    assert "Traceback" not in err.getvalue()
-    return code, out.getvalue(), err.getvalue()
-
-
 def test_set_and_param_set_reach_the_lock_and_the_report(tmp_path: Path) -> None:
     out = tmp_path / "r"
-    code, _, err = _cli(
+    code, _, err = run_cli(
         [
             "design",
             str(TINY),
@@ -46,7 +37,7 @@ def test_set_and_param_set_reach_the_lock_and_the_report(tmp_path: Path) -> None
         "set": {"head_suspension.preload_N": 12.5},
     }
     assert TINY.read_text().count("preload") == 0  # the file is not edited
-    code, _, err = _cli(["report", str(out)])
+    code, _, err = run_cli(["report", str(out)])
     assert code == EXIT_OK, err
     html = (out / "report.html").read_text()
     assert "--set head_suspension.preload_N=12.5" in html
@@ -54,7 +45,7 @@ def test_set_and_param_set_reach_the_lock_and_the_report(tmp_path: Path) -> None
 
 
 def test_no_options_no_command_line_record(tmp_path: Path) -> None:
-    code, _, err = _cli(["design", str(TINY), "--out", str(tmp_path / "r")])
+    code, _, err = run_cli(["design", str(TINY), "--out", str(tmp_path / "r")])
     assert code == EXIT_OK, err
     lock = yaml.safe_load((tmp_path / "r" / "study.lock.yaml").read_text())
     assert lock["command_line"] is None
@@ -69,7 +60,7 @@ def test_set_wins_over_the_study_overrides(tmp_path: Path) -> None:
             "{head_suspension.preload_N: 11.0, frame.frame_damping_Ns_per_m: 5.0}}",
         )
     )
-    code, _, err = _cli(
+    code, _, err = run_cli(
         ["design", str(study), "--out", str(tmp_path / "r"), "--set", "head_suspension.preload_N=9"]
     )
     assert code == EXIT_OK, err
@@ -97,7 +88,7 @@ def test_bad_options_exit_2_before_any_run(
 ) -> None:
     out = tmp_path / "r"
     extra = ["--out", str(out)] if command != "validate" else []
-    code, _, err = _cli([command, str(TINY), *extra, *argv])
+    code, _, err = run_cli([command, str(TINY), *extra, *argv])
     assert code == EXIT_BAD_INPUT, err
     for text in expected:
         assert text in err
@@ -112,7 +103,7 @@ def test_param_set_file_relative_to_the_current_folder(
     source = data_dir() / "parameter_sets" / "larsson_drugge_table1.yaml"
     (tmp_path / "mine.yaml").write_text(source.read_text())
     monkeypatch.chdir(tmp_path)
-    code, _, err = _cli(["design", str(TINY), "--out", "r", "--param-set", "mine.yaml"])
+    code, _, err = run_cli(["design", str(TINY), "--out", "r", "--param-set", "mine.yaml"])
     assert code == EXIT_OK, err
     lock = yaml.safe_load((tmp_path / "r" / "study.lock.yaml").read_text())
     assert lock["parameter_set"]["reference"] == str((tmp_path / "mine.yaml").resolve())

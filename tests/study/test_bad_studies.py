@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from study_helpers import assert_refused
 
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, main
 from panto_doe.errors import InputError
@@ -180,13 +181,6 @@ CASES = [
 ]
 
 
-def _line_of(text: str, needle: str) -> int:
-    for number, line in enumerate(text.splitlines(), start=1):
-        if needle in line:
-            return number
-    raise AssertionError(f"{needle!r} not in the study text")
-
-
 def test_good_study_is_valid(tmp_path: Path) -> None:
     path = tmp_path / "tiny.yaml"
     path.write_text(GOOD)
@@ -202,19 +196,7 @@ def test_bad_study_names_file_line_field(
     tmp_path: Path, case: str, old: str, new: str, field: str | None, marker: str
 ) -> None:
     assert old in GOOD, f"case {case}: {old!r} not in the good study"
-    text = GOOD.replace(old, new, 1)
-    path = tmp_path / f"{case}.yaml"
-    path.write_text(text)
-    with pytest.raises(InputError) as caught:
-        validate(path)
-    error = caught.value
-    assert error.file == str(path)
-    assert error.line == _line_of(text, marker), str(error)
-    assert error.field == field, str(error)
-    message = str(error)
-    assert message.startswith(f"{path}:{error.line}")
-    if field is not None:
-        assert error.allowed, f"no 'allowed' text in: {message}"
+    assert_refused(tmp_path / f"{case}.yaml", GOOD.replace(old, new, 1), field, marker)
 
 
 @pytest.mark.parametrize("case", ["unknown_top_key", "unknown_nested_key"])

@@ -6,8 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from study_helpers import assert_refused
 
-from panto_doe.errors import InputError
 from panto_doe.study import validate
 
 GOOD = """\
@@ -87,10 +87,6 @@ CASES = [
 ]
 
 
-def _line_of(text: str, needle: str) -> int:
-    return next(n for n, line in enumerate(text.splitlines(), start=1) if needle in line)
-
-
 def test_good_optimize_block_is_valid(tmp_path: Path) -> None:
     path = tmp_path / "ccd.yaml"
     path.write_text(GOOD)
@@ -107,13 +103,4 @@ def test_bad_optimize_block_names_file_line_field(
     tmp_path: Path, case: str, old: str, new: str, field: str, marker: str
 ) -> None:
     assert old in GOOD, case
-    text = GOOD.replace(old, new, 1)
-    path = tmp_path / f"{case}.yaml"
-    path.write_text(text)
-    with pytest.raises(InputError) as caught:
-        validate(path)
-    error = caught.value
-    assert error.file == str(path), str(error)
-    assert error.field == field, str(error)
-    assert error.line == _line_of(text, marker), str(error)
-    assert error.allowed, str(error)
+    assert_refused(tmp_path / f"{case}.yaml", GOOD.replace(old, new, 1), field, marker)

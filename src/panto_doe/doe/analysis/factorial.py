@@ -105,14 +105,21 @@ def _text_levels(data: pd.DataFrame, name: str, source: str | None) -> tuple[str
         )
     levels = sorted({str(v).strip() for v in given})
     if len(levels) != 2:
-        raise InputError(
-            f"a text factor needs exactly two levels, found {len(levels)}",
-            file=source,
-            field=name,
-            value=levels[:6],
-            allowed="two text levels (e.g. new, worn) or numbers",
+        raise _level_count_error(
+            name, levels, source, "two text levels (e.g. new, worn) or numbers"
         )
     return levels[0], levels[1]
+
+
+def _level_count_error(name: str, levels: list, source: str | None, allowed: str) -> InputError:
+    """A factor column with another count of levels than a two-level analysis takes."""
+    return InputError(
+        f"a two-level analysis needs exactly two levels per factor, found {len(levels)}",
+        file=source,
+        field=name,
+        value=levels[:6],
+        allowed=allowed,
+    )
 
 
 def _numeric_column(data: pd.DataFrame, name: str, source: str | None) -> pd.Series:
@@ -189,12 +196,8 @@ def code_two_level(
             out[name] = np.where(values == low, -1.0, np.where(values == high, 1.0, 0.0))
             coding[name] = {"coded_input": False, "low": low, "high": high}
             continue
-        raise InputError(
-            f"a two-level analysis needs exactly two levels per factor, found {len(levels)}",
-            file=source,
-            field=name,
-            value=levels[:6],
-            allowed="two distinct values (plus the midpoint for centre runs)",
+        raise _level_count_error(
+            name, levels, source, "two distinct values (plus the midpoint for centre runs)"
         )
     centre_rows = (out[list(factors)] == 0.0).any(axis=1) & ~(out[list(factors)] == 0.0).all(axis=1)
     if centre_rows.any():
