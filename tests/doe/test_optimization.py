@@ -99,12 +99,13 @@ def test_desirability_optimum_of_the_published_two_response_reaction():
         Goal("activity", "target", 55.0, 60.0, target=57.5),
     ]
     best = optimize_desirability(surfaces, goals)
-    # the vignette prints D and the point to 4 and 3 decimals
-    assert best["desirability"] == pytest.approx(0.9425, abs=5e-4)
+    # tolerances: half a unit of the last digit the vignette prints (D to 4 decimals, the
+    # point to 3, the responses to 1)
+    assert best["desirability"] == pytest.approx(0.9425, abs=5e-5)
     natural = best["natural"]
     assert natural["temperature"] == pytest.approx(1.682, abs=1e-6)  # on the cube's face
-    assert natural["time"] == pytest.approx(-0.512, abs=5e-3)
-    assert natural["catalyst"] == pytest.approx(-0.586, abs=5e-3)
+    assert natural["time"] == pytest.approx(-0.512, abs=5e-4)
+    assert natural["catalyst"] == pytest.approx(-0.586, abs=5e-4)
     assert best["responses"]["conversion"]["predicted"] == pytest.approx(95.1, abs=0.05)
     assert best["responses"]["activity"]["predicted"] == pytest.approx(57.5, abs=0.05)
 
