@@ -48,6 +48,10 @@ def test_two_folders_side_by_side(two_runs: tuple[Path, Path], tmp_path: Path) -
     assert item["mean"]["K3000"] == pytest.approx(float(runs[1].mean()), rel=1e-12)
     effects = pd.read_csv(out / "side_by_side_effects.csv")
     assert {"plain_effect", "plain_verdict", "K3000_effect", "K3000_verdict"} <= set(effects)
+    active = [set(json.loads((f / "verdict.json").read_text())["active"]) for f in two_runs]
+    first = effects[effects["response"] == "sum_std_N"]
+    expected = [(t in active[0]) == (t in active[1]) for t in first["term"]]
+    assert first["same_verdict"].tolist() == expected  # active by each study's own rule
     assert set(pd.read_csv(out / "side_by_side_anova.csv")["response"]) == {
         "sum_std_N",
         "total.std_N",

@@ -101,7 +101,7 @@ def _read(out_dir: Path, kind: str, response: str) -> pd.DataFrame | None:
     if not path.is_file():
         return None
     frame = pd.read_csv(path)
-    frame = frame[frame["response"] == response].drop(columns="response")
+    frame = frame[frame["response"] == response].drop(columns="response").dropna(axis=1, how="all")
     return frame if len(frame) else None
 
 

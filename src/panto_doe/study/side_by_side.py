@@ -24,7 +24,7 @@ from panto_doe.io import atomic_write_text
 from panto_doe.study.analysis import RUNS_FILE, analysis_dir
 from panto_doe.study.lock import LOCK_FILE, read_lock
 
-EFFECT_COLUMNS = ("effect", "verdict")
+EFFECT_COLUMNS = ("effect", "verdict", "active")
 ANOVA_COLUMNS = ("F", "p")
 
 
@@ -73,13 +73,18 @@ def _effects(a: StudyResults, b: StudyResults, response: str) -> pd.DataFrame | 
         t = s.table(response, "effects.csv") if t is None else t
         if t is None:
             return None
-        t = t.assign(verdict=t.get("verdict", pd.Series("—", index=t.index)))
+        active = set(s.json(response, "verdict.json").get("active") or [])
+        t = t.assign(
+            verdict=t.get("verdict", pd.Series("—", index=t.index)), active=t["term"].isin(active)
+        )
         tables.append(t[["term", *EFFECT_COLUMNS]].set_index("term").add_prefix(f"{s.label}_"))
     merged = tables[0].join(tables[1], how="outer").reset_index()
     ea, eb = merged[f"{a.label}_effect"], merged[f"{b.label}_effect"]
     merged["difference"] = eb - ea
     merged["same_sign"] = np.sign(ea) == np.sign(eb)
-    merged["same_verdict"] = merged[f"{a.label}_verdict"] == merged[f"{b.label}_verdict"]
+    # active or not by each study's own rule ("not shown active" by Lenth and "not active" by
+    # a pooled ANOVA are the same verdict in different words)
+    merged["same_verdict"] = merged[f"{a.label}_active"] == merged[f"{b.label}_active"]
     return merged.reindex(ea.abs().fillna(0).sort_values(ascending=False).index)
 
 
@@ -91,7 +96,9 @@ def _anova(a: StudyResults, b: StudyResults, response: str) -> pd.DataFrame | No
         t[["term", "df", *ANOVA_COLUMNS]].set_index("term").add_prefix(f"{s.label}_")
         for s, t in zip((a, b), tables, strict=True)
     ]
-    return parts[0].join(parts[1], how="outer").reset_index()
+    order = [*parts[0].index, *(t for t in parts[1].index if t not in parts[0].index)]
+    order = [t for t in order if t != "Residual"] + ["Residual"] * ("Residual" in order)
+    return parts[0].join(parts[1], how="outer").reindex(order).reset_index(names="term")
 
 
 def _same_points(a: StudyResults, b: StudyResults) -> list[str] | None:
