@@ -18,7 +18,9 @@ SHOWN_TERMS = 15
 """Effects figure: the largest terms of the first study."""
 
 
-def effects_figure(effects: pd.DataFrame, labels: list[str], response: str) -> Figure:
+def effects_figure(
+    effects: pd.DataFrame, labels: list[str], response: str, unit: str | None = None
+) -> Figure:
     """The largest effects of both studies as paired bars."""
     top = effects.head(SHOWN_TERMS)
     figure = Figure(figsize=FIGURE_SIZE_IN, layout="constrained")
@@ -28,7 +30,7 @@ def effects_figure(effects: pd.DataFrame, labels: list[str], response: str) -> F
         axes.bar(x + (i - 0.5) * 0.4, top[f"{label}_effect"].fillna(0.0), 0.4, label=label)
     axes.axhline(0.0, color="k", lw=0.8)
     axes.set_xticks(x, top["term"], rotation=45, ha="right", fontsize=8)
-    axes.set_ylabel(f"effect on {response}")
+    axes.set_ylabel(f"effect on {response}" + (f" [{unit}]" if unit else ""))
     axes.grid(alpha=0.3, axis="y")
     axes.legend(fontsize=8)
     return figure
@@ -134,7 +136,11 @@ def side_by_side_sections(
         parts.append(_differences(response, item, labels))
         effects = _read(out_dir, "effects", response)
         if effects is not None:
-            png = save_figure(effects_figure(effects, labels, response), out_dir, f"effects_{stem}")
+            png = save_figure(
+                effects_figure(effects, labels, response, item.get("unit")),
+                out_dir,
+                f"effects_{stem}",
+            )
             parts += ["<h3>Effects and verdicts</h3>", table(effects), image(png[0], "effects")]
         anova = _read(out_dir, "anova", response)
         if anova is not None:

@@ -131,6 +131,7 @@ def _differences(
         "mean": {s.label: float(pd.to_numeric(s.runs[response]).mean()) for s in (a, b)},
         "rule": {s.label: s.json(response, "verdict.json").get("rule") for s in (a, b)},
         "lenth_me": {s.label: s.json(response, "lenth.json").get("me") for s in (a, b)},
+        "unit": a.json(response, "summary.json").get("response_unit"),
     }
     surfaces = {s.label: s.json(response, "response_surface.json").get("canonical") for s in (a, b)}
     if any(surfaces.values()):
