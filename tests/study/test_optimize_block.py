@@ -3,8 +3,11 @@ InputError naming file, line, field, value and what is allowed."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 from study_helpers import assert_refused
 
@@ -104,3 +107,51 @@ def test_bad_optimize_block_names_file_line_field(
 ) -> None:
     assert old in GOOD, case
     assert_refused(tmp_path / f"{case}.yaml", GOOD.replace(old, new, 1), field, marker)
+
+
+def _true_surfaces(c_coded, f_coded):
+    """Known quadratics of the coded factors standing in for the two responses."""
+    sigma = 15 - 3 * c_coded - 2 * f_coded + 1.5 * c_coded**2 + f_coded**2 + c_coded * f_coded
+    stat_min = 45 + 6 * c_coded + 4 * f_coded - 3 * c_coded**2 - 2 * f_coded**2
+    return sigma, stat_min
+
+
+def test_analysis_writes_ridge_and_desirability_that_brute_force_confirms(tmp_path: Path) -> None:
+    from panto_doe.doe.analysis.desirability import Goal
+    from panto_doe.report.optimization import desirability_section
+    from panto_doe.study.analysis import analyse
+
+    path = tmp_path / "ccd.yaml"
+    path.write_text(GOOD)
+    loaded, design = validate(path)
+    runs = design.natural.copy()
+    c, f = (runs["C"] - 5.5) / 4.5, (runs["F"] - 0.55) / 0.45
+    runs["sum_std_N"], runs["total.stat_min_N"] = _true_surfaces(c, f)
+    runs["status"] = "ok"
+    out = tmp_path / "results"
+    out.mkdir()
+    runs.to_csv(out / "runs.csv", index=False)
+    assert analyse(loaded, out) == []
+    best = json.loads((out / "desirability.json").read_text(), parse_constant=_refuse)
+    # every point of a fine polar grid of the runs' circle (inscribed CCD: radius 1, coded)
+    radius, angle = np.meshgrid(np.linspace(0, 1, 401), np.linspace(0, 2 * np.pi, 721))
+    cc, ff = (radius * np.cos(angle)).ravel(), (radius * np.sin(angle)).ravel()
+    sigma, stat_min = _true_surfaces(cc, ff)
+    d = np.sqrt(
+        Goal("s", "minimize", 13.0, 55.0).desirability(sigma)
+        * Goal("m", "maximize", 0.0, 40.0).desirability(stat_min)
+    )
+    # the optimiser refines beyond the grid: never below the grid's best by more than the
+    # grid's resolution can hide (D changes < 1e-3 across one grid cell here)
+    assert best["desirability"] >= d.max() - 1e-3
+    assert best["desirability"] <= d.max() + 1e-3
+    ridge = pd.read_csv(out / "ridge.csv")
+    edge = ridge[(ridge["sense"] == "minimum") & np.isclose(ridge["radius_coded"], 1.0)]
+    on_circle = _true_surfaces(np.cos(angle[:, 0]), np.sin(angle[:, 0]))[0]
+    # the exact fit's minimum on the unit circle; 721 angles resolve it to ~1e-4 N
+    assert float(edge["predicted"].iloc[0]) == pytest.approx(on_circle.min(), abs=1e-3)
+    assert "D = " in desirability_section(out)
+
+
+def _refuse(token: str) -> None:
+    raise ValueError(f"non-JSON constant {token}")

@@ -22,7 +22,7 @@ from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
 from panto_doe.report import figures
 from panto_doe.report.criteria import criteria_table
-from panto_doe.report.optimization import desirability_section, ridge_section
+from panto_doe.report.optimization import desirability_key, desirability_section, ridge_section
 from panto_doe.report.page import image as _image
 from panto_doe.report.page import table as _table
 from panto_doe.report.page import write_page
@@ -540,7 +540,8 @@ def key_results(out_dir: Path) -> list[str]:
             f"{point(c['region_minimum']['natural'])}."
         )
         items.append(text)
-    return items
+    optimum = desirability_key(out_dir)
+    return [*items, optimum] if optimum else items
 
 
 def key_line(out_dir: Path) -> str:

@@ -96,17 +96,37 @@ def _goal_text(name: str, item: dict[str, Any]) -> str:
     )
 
 
-def desirability_section(out_dir: Path) -> str:
-    """The desirability optimum of ``out_dir/desirability.json`` (empty when there is none)."""
+def _optimum(out_dir: Path) -> tuple[dict[str, Any], str] | None:
+    """``desirability.json`` and its point in natural units as text (None without one)."""
     path = out_dir / DESIRABILITY_FILE
     if not path.is_file():
-        return ""
+        return None
     best = json.loads(path.read_text(encoding="utf-8"))
     units = best.get("units") or {}
     point = ", ".join(
-        f"{html.escape(k)} = {v:.4g}" + (f" {html.escape(units[k])}" if k in units else "")
+        f"{k} = {v:.4g}" + (f" {units[k]}" if k in units else "")
         for k, v in best["natural"].items()
     )
+    return best, point
+
+
+def desirability_key(out_dir: Path) -> str | None:
+    """The desirability optimum in one line (for the key results), None without one."""
+    found = _optimum(out_dir)
+    if found is None:
+        return None
+    best, point = found
+    predicted = ", ".join(f"{r} {v['predicted']:.4g}" for r, v in best["responses"].items())
+    return f"Desirability D = {best['desirability']:.3f} at {point} ({predicted})."
+
+
+def desirability_section(out_dir: Path) -> str:
+    """The desirability optimum of ``out_dir/desirability.json`` (empty when there is none)."""
+    found = _optimum(out_dir)
+    if found is None:
+        return ""
+    best, point = found
+    point = html.escape(point)
     rows = "".join(_goal_text(name, item) for name, item in best["responses"].items())
     verdict = (
         "every response inside its limits"
