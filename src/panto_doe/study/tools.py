@@ -18,6 +18,7 @@ from panto_doe.resources import resolve_experiment
 
 if TYPE_CHECKING:
     from panto_doe.model.run import RunConditions
+    from panto_doe.model.simulate import SimulationResult
 
 TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
@@ -132,17 +133,27 @@ def simulate(
     folder = output_folder(out)
     from panto_doe.model import load_parameter_set
     from panto_doe.model import simulate as simulate_model
-    from panto_doe.report.figures import contact_force_figure, save_figure
 
     parameters = load_parameter_set(parameter_set).with_overrides(dict(overrides or {}))
     result = simulate_model(parameters, run)
     span = parameters.catenary.span_length_m
-    window = (run.eval_spans[0] * span, run.eval_spans[1] * span)
+    write_run(folder, result)
+    write_run_figure(folder, result, (run.eval_spans[0] * span, run.eval_spans[1] * span))
+    return folder
+
+
+def write_run(folder: Path, result: SimulationResult) -> None:
+    """Write the time series and the metrics of one run into ``folder``."""
     atomic_write_text(folder / TIMESERIES_FILE, result.timeseries.to_csv(index=False))
     atomic_write_text(folder / METRICS_FILE, json.dumps(result.metrics, indent=2) + "\n")
-    figure = contact_force_figure(result.timeseries, result.metrics, window)
+
+
+def write_run_figure(folder: Path, result: SimulationResult, window_m: tuple[float, float]) -> None:
+    """Write the contact-force figure of one run (evaluation window ``window_m`` shaded)."""
+    from panto_doe.report.figures import contact_force_figure, save_figure
+
+    figure = contact_force_figure(result.timeseries, result.metrics, window_m)
     save_figure(figure, folder, "contact_force")
-    return folder
 
 
 def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: str | Path) -> Path:
