@@ -16,6 +16,7 @@ Exit codes
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import traceback
 from collections.abc import Sequence
@@ -141,6 +142,8 @@ def _model_options(sub: argparse.ArgumentParser) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``panto-doe``."""
+    from panto_doe.study.tools import FIGURE_FORMATS
+
     parser = _Parser(
         prog="panto-doe",
         description="Pantograph–catenary simulation (Exudyn) and design of experiments on "
@@ -204,7 +207,9 @@ def build_parser() -> argparse.ArgumentParser:
     report = command("report", "rebuild report.html from a results folder alone")
     report.add_argument("results", help="results folder written by 'panto-doe run'")
 
-    simulate = command("simulate", "one run: timeseries.csv, metrics.json and a figure")
+    simulate = command(
+        "simulate", "one run: timeseries.csv, metrics.json and a contact-force figure"
+    )
     simulate.add_argument(
         "--param-set",
         default="larsson_drugge_table1",
@@ -231,6 +236,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     simulate.add_argument(
         "--time-step", type=_positive_float, metavar="S", help="solver step in s (model default)"
+    )
+    simulate.add_argument(
+        "--figure",
+        choices=tuple(FIGURE_FORMATS),
+        default="png",
+        help="format of the contact-force figure, or none (default png)",
     )
     simulate.add_argument("--out", required=True, help="output folder")
 
@@ -291,12 +302,12 @@ def _failed_line(summary: RunSummary, args: argparse.Namespace) -> str:
 
 def _simulate(args: argparse.Namespace, quiet: bool) -> int:
     """``panto-doe simulate``: exit 0, or 1 when the solver fails on valid inputs."""
-    from panto_doe import study
     from panto_doe.model.simulate import SimulationError
+    from panto_doe.study import tools
 
-    overrides = study.parse_assignments(args.assignments)
+    overrides = tools.parse_assignments(args.assignments)
     try:
-        out_dir = study.simulate(
+        out_dir = tools.simulate(
             args.out,
             speed_kmh=args.speed,
             parameter_set=args.param_set,
@@ -304,11 +315,13 @@ def _simulate(args: argparse.Namespace, quiet: bool) -> int:
             n_spans=args.spans,
             eval_spans=args.eval_spans,
             time_step_s=args.time_step,
+            figure=args.figure,
         )
     except SimulationError as error:
         print(f"panto-doe: the run failed: {error}", file=sys.stderr)
         return EXIT_RUNS_FAILED
-    _say(quiet, f"timeseries.csv, metrics.json and contact_force.png written to {out_dir}")
+    figures = [f"contact_force.{fmt}" for fmt in tools.FIGURE_FORMATS[args.figure]]
+    _say(quiet, f"{', '.join(['timeseries.csv', 'metrics.json', *figures])} written to {out_dir}")
     return EXIT_OK
 
 
@@ -478,5 +491,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
+def console_main() -> int:
+    """The ``panto-doe`` executable: :func:`main`, then a quick exit of the process.
+
+    ``gc.freeze()`` moves every object to the collector's permanent generation, so that the
+    interpreter's collections at shutdown skip them: they freed nothing the operating
+    system does not free anyway and cost 0.2-0.3 s CPU after a simulation (measured with
+    ``benchmarks/bench_command.py``). Only here, never in :func:`main`, which tests and
+    scripts call in a process that goes on.
+    """
+    code = main()
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console_main())

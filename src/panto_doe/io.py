@@ -109,3 +109,29 @@ def write_table(path: str | os.PathLike[str], frame: Any) -> list[Path]:
         mixed.to_parquet(buffer, index=False, engine="pyarrow")
     written.append(atomic_write_bytes(target.with_suffix(".parquet"), buffer.getvalue()))
     return written
+
+
+#: Significant digits of a written time series: a relative rounding of at most 5e-9, far
+#: below the solver's Newton relative tolerance (``RunConditions.newton_relative_tolerance``,
+#: 1e-5), so no digit the solution resolves is lost. Full precision (17 digits, pandas'
+#: default) made the file 1.6× larger and 4× slower to write.
+TIMESERIES_DIGITS = 9
+
+
+def timeseries_csv(frame: Any) -> str:
+    """CSV text of a numeric time series (a DataFrame of float columns, no index): a header
+    line, then one row per sample with :data:`TIMESERIES_DIGITS` significant digits."""
+    import io
+
+    import numpy as np
+
+    buffer = io.StringIO()
+    np.savetxt(
+        buffer,
+        frame.to_numpy(dtype=float),
+        fmt=f"%.{TIMESERIES_DIGITS}g",
+        delimiter=",",
+        header=",".join(map(str, frame.columns)),
+        comments="",
+    )
+    return buffer.getvalue()

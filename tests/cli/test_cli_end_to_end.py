@@ -11,6 +11,8 @@ import pytest
 import yaml
 
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNS_FAILED, main
+from panto_doe.model import RunConditions, flatten_metrics, load_parameter_set
+from panto_doe.model.simulate import compute_metrics, lowpass_hz
 from panto_doe.report.reference import (
     TABLE3_PRINTED_EFFECTS_N,
     TABLE3_VALUES_N,
@@ -100,6 +102,14 @@ def test_simulate_writes_timeseries_metrics_and_figure(tmp_path: Path) -> None:
     for column in ("time_s", "position_m", "contact_force_front_N", "contact_force_rear_N"):
         assert column in series
     metrics = json.loads((out / "metrics.json").read_text())
+    # The written series (9 significant digits, a relative rounding ≤ 5e-9 per sample) gives
+    # the metrics computed from the full-precision one to 1e-6 (rounding plus margin).
+    parameters = load_parameter_set("larsson_drugge_table1")
+    run = RunConditions(speed_kmh=220, n_spans=3, eval_spans=(1, 2), time_step_s=1e-3)
+    again = compute_metrics(
+        series, parameters.catenary.span_length_m, (1, 2), lowpass_hz(parameters, run)
+    )
+    assert flatten_metrics(again) == pytest.approx(flatten_metrics(metrics), rel=1e-6, abs=1e-9)
     for signal in ("total", "front", "rear"):
         assert set(metrics[signal]) >= {
             "mean_N",
@@ -113,7 +123,15 @@ def test_simulate_writes_timeseries_metrics_and_figure(tmp_path: Path) -> None:
     assert metrics["sum_std_N"] == pytest.approx(
         metrics["front"]["std_N"] + metrics["rear"]["std_N"], rel=1e-12
     )
-    assert (out / "contact_force.png").is_file() and (out / "contact_force.svg").is_file()
+    assert sorted(p.name for p in out.glob("contact_force.*")) == ["contact_force.png"]
+
+
+@pytest.mark.parametrize(("choice", "files"), [("both", ["png", "svg"]), ("none", [])])
+def test_simulate_figure_choice(tmp_path: Path, choice: str, files: list[str]) -> None:
+    out = tmp_path / choice
+    assert main(["simulate", *SIMULATE, "--figure", choice, "--out", str(out), "-q"]) == EXIT_OK
+    assert sorted(p.suffix[1:] for p in out.glob("contact_force.*")) == files
+    assert (out / "timeseries.csv").is_file() and (out / "metrics.json").is_file()
 
 
 def test_simulate_overrides_and_parameter_file(tmp_path: Path) -> None:

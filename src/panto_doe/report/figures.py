@@ -7,6 +7,7 @@ written atomically; SVGs are made reproducible by a fixed hash salt and no date 
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib
@@ -26,11 +27,14 @@ PNG_DPI = 110
 FIGURE_SIZE_IN = (7.5, 4.2)
 
 
-def save_figure(figure: Figure, out_dir: Path, stem: str) -> list[Path]:
-    """Write ``stem.png`` and ``stem.svg`` into ``out_dir``; return both paths."""
+def save_figure(
+    figure: Figure, out_dir: Path, stem: str, formats: Sequence[str] = ("png", "svg")
+) -> list[Path]:
+    """Write ``stem.png`` and ``stem.svg`` (or the ``formats`` given) into ``out_dir``;
+    return the paths written."""
     paths = []
     with matplotlib.rc_context({"svg.hashsalt": "panto_doe"}):
-        for fmt in ("png", "svg"):
+        for fmt in formats:
             buffer = io.BytesIO()
             metadata = {"Date": None} if fmt == "svg" else {"Software": "panto_doe"}
             figure.savefig(buffer, format=fmt, dpi=PNG_DPI, metadata=metadata)

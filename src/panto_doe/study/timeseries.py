@@ -15,7 +15,7 @@ from typing import Any
 
 import pandas as pd
 
-from panto_doe.io import atomic_write_text
+from panto_doe.io import atomic_write_text, timeseries_csv
 from panto_doe.study.binding import DesignTable, run_inputs
 from panto_doe.study.loading import LoadedStudy
 
@@ -94,7 +94,7 @@ def keep_timeseries(
             not_kept[run_id] = f"the run failed when simulated again: {error}"
             del kept[run_id]
             continue
-        written.append(atomic_write_text(folder / f"{run_id}.csv", series.to_csv(index=False)))
+        written.append(atomic_write_text(folder / f"{run_id}.csv", timeseries_csv(series)))
         row = runs.loc[runs["run_id"] == run_id].iloc[0]
         value = float(row[index["response"]])
         index["runs"][run_id] = {

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from panto_doe.errors import InputError
-from panto_doe.io import atomic_write_text, output_folder
+from panto_doe.io import atomic_write_text, output_folder, timeseries_csv
 from panto_doe.resources import resolve_experiment
 
 if TYPE_CHECKING:
@@ -23,6 +23,9 @@ if TYPE_CHECKING:
 TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
 DEFAULT_PARAMETER_SET = "larsson_drugge_table1"
+#: ``simulate``'s figure choices → the files written (``contact_force.<format>``). PNG by
+#: default: the SVG holds the same picture and costs more than the PNG to write.
+FIGURE_FORMATS = {"png": ("png",), "svg": ("svg",), "both": ("png", "svg"), "none": ()}
 
 
 def parse_assignments(assignments: Sequence[str], option: str = "--set") -> dict[str, float]:
@@ -104,6 +107,7 @@ def simulate(
     n_spans: int | None = None,
     eval_spans: Sequence[int] | None = None,
     time_step_s: float | None = None,
+    figure: str = "png",
 ) -> Path:
     """Run the model once; write ``timeseries.csv``, ``metrics.json`` and the figure.
 
@@ -119,6 +123,8 @@ def simulate(
         Dotted parameter path → value.
     n_spans, eval_spans, time_step_s : optional
         Run conditions; the model's defaults when None.
+    figure : {"png", "svg", "both", "none"}
+        The contact-force figure's formats (:data:`FIGURE_FORMATS`); "none" writes none.
 
     Returns
     -------
@@ -129,6 +135,13 @@ def simulate(
         raise InputError(
             "speed out of range", field="--speed", value=speed_kmh, allowed="0 < v ≤ 600 km/h"
         )
+    if figure not in FIGURE_FORMATS:
+        raise InputError(
+            "unknown figure format",
+            field="--figure",
+            value=figure,
+            allowed=", ".join(FIGURE_FORMATS),
+        )
     run = _run_conditions(speed_kmh, n_spans, eval_spans, time_step_s)
     folder = output_folder(out)
     from panto_doe.model import load_parameter_set
@@ -138,22 +151,27 @@ def simulate(
     result = simulate_model(parameters, run)
     span = parameters.catenary.span_length_m
     write_run(folder, result)
-    write_run_figure(folder, result, (run.eval_spans[0] * span, run.eval_spans[1] * span))
+    if FIGURE_FORMATS[figure]:
+        window = (run.eval_spans[0] * span, run.eval_spans[1] * span)
+        write_run_figure(folder, result, window, FIGURE_FORMATS[figure])
     return folder
 
 
 def write_run(folder: Path, result: SimulationResult) -> None:
-    """Write the time series and the metrics of one run into ``folder``."""
-    atomic_write_text(folder / TIMESERIES_FILE, result.timeseries.to_csv(index=False))
+    """Write the time series (once, as CSV: :func:`panto_doe.io.timeseries_csv`) and the
+    metrics of one run into ``folder``."""
+    atomic_write_text(folder / TIMESERIES_FILE, timeseries_csv(result.timeseries))
     atomic_write_text(folder / METRICS_FILE, json.dumps(result.metrics, indent=2) + "\n")
 
 
-def write_run_figure(folder: Path, result: SimulationResult, window_m: tuple[float, float]) -> None:
+def write_run_figure(
+    folder: Path, result: SimulationResult, window_m: tuple[float, float], formats: Sequence[str]
+) -> None:
     """Write the contact-force figure of one run (evaluation window ``window_m`` shaded)."""
     from panto_doe.report.figures import contact_force_figure, save_figure
 
     figure = contact_force_figure(result.timeseries, result.metrics, window_m)
-    save_figure(figure, folder, "contact_force")
+    save_figure(figure, folder, "contact_force", formats)
 
 
 def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: str | Path) -> Path:
