@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
+from matplotlib import rcParams
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -51,11 +52,19 @@ def new_figure(figsize: tuple[float, float]) -> Figure:
 
 
 def save_figure(fig: Figure, stem: str | Path) -> list[Path]:
-    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it."""
+    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it.
+
+    Both are cropped to the figure's tight bounding box, measured once with the PNG's
+    renderer: ``savefig(bbox_inches="tight")`` would lay the figure out once more for each
+    format (a third of the time of writing both). The PNG is the same; the SVG's page may
+    differ from a box measured with its own text metrics by a fraction of a point.
+    """
+    fig.set_dpi(DPI)
+    box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
     paths = []
     for fmt in FORMATS:
         buffer = io.BytesIO()
-        fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches="tight")
+        fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches=box)
         paths.append(atomic_write_bytes(Path(f"{stem}.{fmt}"), buffer.getvalue()))
     fig.clear()
     return paths
