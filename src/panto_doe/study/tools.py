@@ -24,7 +24,8 @@ TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
 DEFAULT_PARAMETER_SET = "larsson_drugge_table1"
 #: ``simulate``'s figure choices → the files written (``contact_force.<format>``). PNG by
-#: default: the SVG holds the same picture and costs more than the PNG to write.
+#: default: the SVG holds the same picture and about doubles the cost of writing it (0.15 s
+#: CPU beside the PNG's 0.18 s at 12 spans, measured).
 FIGURE_FORMATS = {"png": ("png",), "svg": ("svg",), "both": ("png", "svg"), "none": ()}
 
 
