@@ -171,6 +171,21 @@ CASES = [
         "options",
     ),
     (
+        "definitive_screening_of_two_factors",
+        "type: full_factorial_2level",
+        "type: definitive_screening",
+        "factors",
+        "factors:",
+    ),
+    (
+        "effects_of_a_definitive_screening",
+        "design:\n  type: full_factorial_2level\n  seed: 3\n",
+        "  - {name: S, path: head_suspension.end_stop_distance_m, low: 0.03, high: 0.04, unit: m}\n"
+        "design:\n  type: definitive_screening\n  seed: 3\nanalysis: {models: [effects]}\n",
+        "analysis.models[0]",
+        "analysis:",
+    ),
+    (
         "list_for_mapping",
         "  overrides: {frame.frame_damping_Ns_per_m: 63.5}",
         "  overrides: [1, 2]",

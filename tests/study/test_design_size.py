@@ -51,6 +51,7 @@ CASES = [
     _study(2, "lhs", {"samples": 17}),
     *[_study(k, "ccd", {"center_points": 3}) for k in (2, 5)],
     *[_study(k, "box_behnken") for k in (3, 4, 5, 7, 12)],
+    *[_study(k, "definitive_screening", {"center_points": 2}) for k in (3, 6, 9, 16)],
 ]
 
 

@@ -14,10 +14,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
 from panto_doe.study.binding import to_factor
-from panto_doe.study.checks import ANALYSES_FOR
+from panto_doe.study.checks import levels_per_factor
 from panto_doe.study.loading import LoadedStudy
 
 RUNS_FILE = "runs.csv"
@@ -30,11 +31,7 @@ def analyses_of(loaded: LoadedStudy) -> list[str]:
     study = loaded.study
     if study.analysis.models is not None:
         return list(study.analysis.models)
-    if study.design.type == "full_factorial" and any(
-        f.levels is not None and len(f.levels) > 2 for f in study.factors
-    ):
-        return ["response_surface"]  # effects and Lenth need two levels per factor
-    return list(ANALYSES_FOR[study.design.type][:1])
+    return list(DESIGN_TYPES[study.design.type].defaults(levels_per_factor(study)))
 
 
 def analysis_dir(out_dir: Path, response: str, responses: list[str]) -> Path:

@@ -14,22 +14,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.doe.factors import Factor
 from panto_doe.errors import InputError
 from panto_doe.study.checks import RUN_FACTOR_PATHS, speeds_of
 from panto_doe.study.loading import LoadedStudy
-from panto_doe.study.schema import (
-    BoxBehnkenOptions,
-    CasesOptions,
-    CcdOptions,
-    DistributionSpec,
-    FactorSpec,
-    FractionalOptions,
-    FullFactorialOptions,
-    LhsOptions,
-    PlackettBurmanOptions,
-    TwoLevelOptions,
-)
+from panto_doe.study.schema import DistributionSpec, FactorSpec
 
 #: Bookkeeping columns of a design table, before the factor columns.
 ID_COLUMNS = ("run_id", "std_order", "run_order")
@@ -80,58 +70,18 @@ def to_factor(spec: FactorSpec) -> Factor:
     )
 
 
-def _build_doe(loaded: LoadedStudy) -> Any:
-    """Call the ``panto_doe.doe.designs`` builder of the study's design type."""
-    from panto_doe.doe import designs
-
-    study, options = loaded.study, loaded.options
-    factors = [to_factor(f) for f in study.factors]
-    seed = study.design.seed
-    if isinstance(options, TwoLevelOptions):
-        return designs.full_factorial_2level(
-            factors, center_points=options.center_points, replicates=options.replicates, seed=seed
-        )
-    if isinstance(options, FullFactorialOptions):
-        return designs.general_full_factorial(factors, replicates=options.replicates, seed=seed)
-    if isinstance(options, FractionalOptions):
-        design = designs.fractional_factorial(
-            factors,
-            generators=options.generators,
-            resolution_min=options.resolution,
-            center_points=options.center_points,
-            seed=seed,
-        )
-        return designs.fold_over(design, seed=seed) if options.fold_over else design
-    if isinstance(options, PlackettBurmanOptions):
-        return designs.plackett_burman(factors, center_points=options.center_points, seed=seed)
-    if isinstance(options, LhsOptions):
-        return designs.latin_hypercube(
-            factors, options.samples, optimization=options.optimization, seed=seed
-        )
-    if isinstance(options, CcdOptions):
-        return designs.central_composite(
-            factors,
-            kind=options.kind,
-            alpha=options.alpha,
-            center_points=options.center_points,
-            seed=seed,
-        )
-    if isinstance(options, BoxBehnkenOptions):
-        return designs.box_behnken(factors, center_points=options.center_points, seed=seed)
-    raise AssertionError(f"no builder for {type(options).__name__}")  # schema lists them all
-
-
 def _points_table(loaded: LoadedStudy) -> tuple[pd.DataFrame, pd.DataFrame | None, dict]:
     """Design points (no speeds yet): natural table, coded table, builder info."""
     study, options = loaded.study, loaded.options
     names = [f.name for f in study.factors]
-    if isinstance(options, CasesOptions):
+    kind = DESIGN_TYPES[study.design.type]
+    if kind.build is None and kind.min_factors == 0:  # the model as it is: one point
+        return pd.DataFrame({"case": [study.name]}), None, {}
+    if kind.build is None:  # explicit cases
         rows = [{"case": case.name, **{n: case.values[n] for n in names}} for case in options.cases]
         return pd.DataFrame(rows), None, {}
-    if study.design.type == "speed_sweep":
-        return pd.DataFrame({"case": [study.name]}), None, {}
     try:
-        design = _build_doe(loaded)
+        design = kind.build(tuple(to_factor(f) for f in study.factors), options, study.design.seed)
     except InputError as error:
         # the builder names its own arguments (generator, alpha, ...): point at the option
         options_fields = type(options).model_fields
@@ -149,7 +99,7 @@ def _points_table(loaded: LoadedStudy) -> tuple[pd.DataFrame, pd.DataFrame | Non
     coded = design.coded.sort_values("std_order")[[*meta, *names]].reset_index(drop=True)
     info = dict(design.info)
     info["kind"] = design.kind
-    if study.design.type in ("fractional_factorial", "plackett_burman", "full_factorial_2level"):
+    if kind.two_level:
         try:
             info["defining_relation"] = design.defining_relation()
         except InputError as error:  # a saturated screening design: 2^d words, not listed

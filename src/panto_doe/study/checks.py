@@ -7,48 +7,18 @@ and what is allowed; all problems of a file are reported together.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Collection
 from typing import Any
 
 from panto_doe.errors import InputError, nearest
-from panto_doe.study.schema import CasesOptions, DistributionSpec, FractionalOptions, Study
+from panto_doe.doe.designs.registry import DESIGN_TYPES
+from panto_doe.study.schema import DistributionSpec, Study
 from panto_doe.study.validation import combine, field_path
 from panto_doe.study.yamlsource import Path_t, YamlSource
 
 #: Run-condition fields a factor may vary (``path: run.speed_kmh``).
 RUN_FACTOR_PATHS = ("run.speed_kmh",)
 
-#: Designs whose factors take two levels (low/high).
-TWO_LEVEL_DESIGNS = ("full_factorial_2level", "fractional_factorial", "plackett_burman")
-#: Designs over continuous ranges (low/high bounds).
-RANGE_DESIGNS = ("lhs", "ccd", "box_behnken")
-#: Designs that may be crossed with several speeds.
-SWEEP_DESIGNS = ("speed_sweep", "cases")
-#: Least number of factors per design type.
-MIN_FACTORS = {
-    "full_factorial_2level": 1,
-    "full_factorial": 1,
-    "fractional_factorial": 3,
-    "plackett_burman": 2,
-    "lhs": 1,
-    "ccd": 2,
-    "box_behnken": 3,
-    "cases": 1,
-    "speed_sweep": 0,
-}
-#: Analyses that fit each design type, the first ones being the defaults.
-ANALYSES_FOR = {
-    "full_factorial_2level": ("effects", "anova"),
-    "fractional_factorial": ("effects", "anova"),
-    "plackett_burman": ("effects", "anova"),
-    "full_factorial": ("effects", "anova", "response_surface"),
-    "ccd": ("response_surface",),
-    "box_behnken": ("response_surface",),
-    "lhs": ("sensitivity", "response_surface"),
-    "cases": (),
-    "speed_sweep": (),
-}
 #: Largest number of runs a study may ask for (design points × speeds).
 MAX_RUNS = 20_000
 
@@ -260,10 +230,10 @@ def _check_factor_levels(study: Study, problems: _Problems) -> None:
                 )
         if factor.levels is not None and len(set(factor.levels)) != len(factor.levels):
             problems.add((*where, "levels"), "a level appears twice", "distinct levels")
-        needs_range = design in (*TWO_LEVEL_DESIGNS, *RANGE_DESIGNS)
-        if needs_range and not has_range:
+        needs = DESIGN_TYPES[design].factor_input
+        if needs == "low_high" and not has_range:
             problems.add(where, f"design {design} needs low and high", "low: ..., high: ...")
-        if design == "full_factorial" and not (has_range or factor.levels):
+        if needs == "levels" and not (has_range or factor.levels):
             problems.add(where, "give levels (or low/high)", "levels: [...] or low/high")
         _check_distribution(study, index, problems)
 
@@ -273,8 +243,9 @@ def _check_distribution(study: Study, index: int, problems: _Problems) -> None:
     spec = factor.distribution
     kind = spec.kind if isinstance(spec, DistributionSpec) else spec
     where: Path_t = ("factors", index, "distribution")
-    if kind != "uniform" and study.design.type != "lhs":
-        problems.add(where, "a distribution applies to lhs designs only", "uniform", kind)
+    if kind != "uniform" and not DESIGN_TYPES[study.design.type].distributions:
+        sampled = ", ".join(n for n, t in DESIGN_TYPES.items() if t.distributions)
+        problems.add(where, f"a distribution applies to {sampled} designs only", "uniform", kind)
     elif kind == "uniform" and isinstance(spec, DistributionSpec):
         if spec.mean is not None or spec.sd is not None:
             problems.add(where, "a uniform distribution takes no mean or sd", "{kind: uniform}")
@@ -286,41 +257,32 @@ def _check_distribution(study: Study, index: int, problems: _Problems) -> None:
 
 def _check_design(study: Study, options: Any, problems: _Problems) -> None:
     design = study.design.type
+    kind = DESIGN_TYPES[design]
     count = len(study.factors)
-    least = MIN_FACTORS[design]
-    if design == "speed_sweep" and count:
+    if kind.min_factors == 0 and count:
         problems.add(
             ("factors",),
-            "a speed_sweep runs the model as it is: no factors (use design type cases)",
+            f"design {design} runs the model as it is: no factors (use design type cases)",
             "no factors",
         )
-    elif count < least:
+    elif count < kind.min_factors:
         problems.add(
             ("factors",),
-            f"design {design} needs at least {least} factor(s), found {count}",
-            f"≥ {least} factors",
+            f"design {design} needs at least {kind.min_factors} factor(s), found {count}",
+            f"≥ {kind.min_factors} factors",
         )
-    if speed_count(study) > 1 and design not in SWEEP_DESIGNS:
+    if speed_count(study) > 1 and not kind.crossed:
+        crossed = ", ".join(n for n, t in DESIGN_TYPES.items() if t.crossed)
         problems.add(
             ("run",),
-            f"several speeds go with designs {', '.join(SWEEP_DESIGNS)}; for {design} give one "
+            f"several speeds go with designs {crossed}; for {design} give one "
             "speed_kmh or make speed a factor (path run.speed_kmh)",
             "one speed",
         )
-    if isinstance(options, FractionalOptions):
-        _check_fractional(options, problems)
+    for where, message, allowed in kind.check(options) if kind.check else ():
+        problems.add(("design", "options", *where), message, allowed)
     if design == "cases":
         _check_cases(study, options, problems)
-
-
-def _check_fractional(options: FractionalOptions, problems: _Problems) -> None:
-    """Generators or a resolution; the generators themselves are read by the design builder."""
-    if (options.generators is None) == (options.resolution is None):
-        problems.add(
-            ("design", "options"),
-            "give generators or resolution (one of them)",
-            "generators: ['E = A*B*C', ...] | resolution: 3..6",
-        )
 
 
 def _check_cases(study: Study, options: Any, problems: _Problems) -> None:
@@ -366,7 +328,7 @@ def _check_responses(study: Study, metric_names: Collection[str], problems: _Pro
 
 
 def _check_analysis(study: Study, problems: _Problems) -> None:
-    fitting = ANALYSES_FOR[study.design.type]
+    fitting = DESIGN_TYPES[study.design.type].analyses
     for index, model in enumerate(study.analysis.models or ()):
         if model not in fitting:
             problems.add(
@@ -407,6 +369,11 @@ def _check_reference(study: Study, problems: _Problems) -> None:
         )
 
 
+def levels_per_factor(study: Study) -> list[int]:
+    """Number of levels of each factor (2 for a low/high factor)."""
+    return [len(f.levels or (0, 1)) for f in study.factors]
+
+
 def design_points(study: Study, options: Any) -> int | None:
     """Points of the study's design from its type and options alone (nothing is built).
 
@@ -414,49 +381,7 @@ def design_points(study: Study, options: Any) -> int | None:
     then refuses it at once). Matches the builders of :mod:`panto_doe.doe.designs`
     (tests/study/test_design_size.py).
     """
-    from panto_doe.doe.designs.fractional_factorial import minimum_aberration_generators
-
-    k = len(study.factors)
-    kind = study.design.type
-    centre = getattr(options, "center_points", 0)
-    if isinstance(options, CasesOptions):
-        return len(options.cases)
-    if kind == "speed_sweep":
-        return 1
-    if kind == "full_factorial_2level":
-        return (2**k + centre) * options.replicates
-    if kind == "full_factorial":
-        return math.prod(len(f.levels or (0, 1)) for f in study.factors) * options.replicates
-    if kind == "fractional_factorial":
-        if options.generators is not None:
-            p = len(options.generators)
-        elif options.resolution is None:
-            return None  # neither given: _check_fractional says so
-        else:
-            try:
-                p, _ = minimum_aberration_generators(k, options.resolution)
-            except InputError:
-                return None
-        base = 2 ** max(k - p, 0)
-        return base * (2 if options.fold_over else 1) + centre
-    if kind == "plackett_burman":
-        return 4 * (k // 4 + 1) + centre
-    if kind == "lhs":
-        return options.samples
-    if kind == "ccd":
-        return 2**k + 2 * k + centre
-    return _box_behnken_points(k) + centre
-
-
-def _box_behnken_points(k: int) -> int:
-    """Runs of pydoe's Box–Behnken design before centre points: a 2² block on every pair of
-    factors (2k(k − 1) runs), or Box and Behnken's smaller published design for 6–16."""
-    import pydoe
-
-    pairs = 2 * k * (k - 1)
-    if k < 3 or k > 16:
-        return pairs
-    return len(pydoe.bbdesign(k, center=0))
+    return DESIGN_TYPES[study.design.type].points(levels_per_factor(study), options)
 
 
 def _check_size(study: Study, options: Any, problems: _Problems) -> None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.doe.designs.words import (
     alias_chains,
     defining_relation,
@@ -17,8 +18,6 @@ from panto_doe.errors import InputError
 from panto_doe.study.binding import DesignTable
 from panto_doe.study.loading import LoadedStudy
 
-#: Design types whose factorial runs have a defining relation worth printing.
-TWO_LEVEL_TYPES = ("fractional_factorial", "plackett_burman", "full_factorial_2level")
 ROMAN = {2: "II", 3: "III", 4: "IV", 5: "V", 6: "VI", 7: "VII", 8: "VIII"}
 
 
@@ -72,6 +71,6 @@ def design_text(loaded: LoadedStudy, table: DesignTable, rows: int = 8) -> str:
     generators = table.info.get("generators")
     if generators:
         lines.append("generators: " + ", ".join(str(g) for g in generators))
-    if study.design.type in TWO_LEVEL_TYPES and table.coded is not None and names:
+    if DESIGN_TYPES[study.design.type].two_level and table.coded is not None and names:
         lines.extend(alias_lines(table.coded, names))
     return "\n".join(lines)

@@ -17,7 +17,9 @@ from pydantic import ValidationError
 from panto_doe.errors import InputError, nearest
 from panto_doe.resources import resolve_study
 from panto_doe.study.checks import check_study, resolved_spans
-from panto_doe.study.schema import DESIGN_OPTIONS, StrictModel, Study
+from panto_doe.doe.designs.registry import DESIGN_TYPES
+from panto_doe.schema_base import StrictModel
+from panto_doe.study.schema import Study
 from panto_doe.study.validation import errors_from_validation, field_path
 from panto_doe.study.yamlsource import YamlSource, load_yaml, parse_yaml
 
@@ -236,7 +238,7 @@ def study_from_source(
         study = Study.model_validate(source.data)
     except ValidationError as error:
         raise errors_from_validation(error, Study, source) from None
-    options_model = DESIGN_OPTIONS[study.design.type]
+    options_model = DESIGN_TYPES[study.design.type].options
     try:
         options = options_model.model_validate(study.design.options)
     except ValidationError as error:

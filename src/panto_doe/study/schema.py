@@ -17,33 +17,20 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
-NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_]*$"
+from panto_doe.doe.designs.registry import ANALYSES, DESIGN_TYPES
+from panto_doe.schema_base import NAME_PATTERN, StrictModel
+
 STUDY_NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
 KEEP_PATTERN = r"^(worst|r[0-9]{4,6})$"
 MAX_KEPT_TIMESERIES = 20
 SCHEDULER_PATTERN = r"^(tcp|tls|ws|wss|inproc|ucx)://[^\s/]+(:[0-9]{1,5})?/?$"
 
-DesignType = Literal[
-    "full_factorial_2level",
-    "full_factorial",
-    "fractional_factorial",
-    "plackett_burman",
-    "lhs",
-    "ccd",
-    "box_behnken",
-    "cases",
-    "speed_sweep",
-]
-AnalysisModel = Literal["effects", "anova", "response_surface", "sensitivity"]
+#: The ``design.type`` names (:data:`panto_doe.doe.designs.registry.DESIGN_TYPES`).
+DesignType = Literal[tuple(DESIGN_TYPES)]  # type: ignore[valid-type]
+AnalysisModel = Literal[ANALYSES]  # type: ignore[valid-type]
 ReferenceName = Literal["larsson_drugge_table3"]
-
-
-class StrictModel(BaseModel):
-    """Base of every study block: unknown keys refused, no coercion, finite numbers only."""
-
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True)
 
 
 class ModelSpec(StrictModel):
@@ -140,95 +127,6 @@ class FactorSpec(StrictModel):
         default="uniform", description="uniform, normal, lognormal or {kind, mean, sd}"
     )
     description: str = Field(default="", description="free text")
-
-
-class CaseSpec(StrictModel):
-    """A named design point: factor name → value."""
-
-    name: str = Field(pattern=NAME_PATTERN, max_length=40, description="a name like worn")
-    values: dict[str, float] = Field(default_factory=dict, description="factor name → number")
-
-
-class TwoLevelOptions(StrictModel):
-    """Options of a two-level full factorial."""
-
-    center_points: int = Field(default=0, ge=0, le=100, description="centre points, 0–100")
-    replicates: int = Field(default=1, ge=1, le=20, description="replicates, 1–20")
-
-
-class FullFactorialOptions(StrictModel):
-    """Options of a general (mixed-level) full factorial."""
-
-    replicates: int = Field(default=1, ge=1, le=20, description="replicates, 1–20")
-
-
-class FractionalOptions(StrictModel):
-    """Options of a two-level fractional factorial: generators or a resolution."""
-
-    generators: list[str] | None = Field(
-        default=None,
-        min_length=1,
-        description="generators like 'E = ABC' (factor names of the study)",
-    )
-    resolution: int | None = Field(default=None, ge=3, le=6, description="3, 4, 5 or 6")
-    center_points: int = Field(default=0, ge=0, le=100, description="centre points, 0–100")
-    fold_over: bool = Field(default=False, description="true or false")
-
-
-class PlackettBurmanOptions(StrictModel):
-    """Options of a Plackett–Burman screening design."""
-
-    center_points: int = Field(default=0, ge=0, le=100, description="centre points, 0–100")
-
-
-class LhsOptions(StrictModel):
-    """Options of a Latin hypercube."""
-
-    samples: int = Field(ge=2, le=100_000, description="number of points, ≥ 2")
-    optimization: Literal["random-cd"] | None = Field(
-        default="random-cd", description="random-cd (scipy.stats.qmc) or null"
-    )
-
-
-class CcdOptions(StrictModel):
-    """Options of a central composite design."""
-
-    kind: Literal["circumscribed", "inscribed", "face-centred"] = Field(
-        default="circumscribed", description="circumscribed, inscribed or face-centred"
-    )
-    alpha: Literal["rotatable", "orthogonal", "face"] | float = Field(
-        default="rotatable", description="rotatable, orthogonal, face or a number > 0"
-    )
-    center_points: int = Field(default=4, ge=0, le=100, description="centre points, 0–100")
-
-
-class BoxBehnkenOptions(StrictModel):
-    """Options of a Box–Behnken design."""
-
-    center_points: int = Field(default=3, ge=0, le=100, description="centre points, 0–100")
-
-
-class CasesOptions(StrictModel):
-    """Options of an explicit list of named cases."""
-
-    cases: list[CaseSpec] = Field(min_length=1, description="a list of {name, values}")
-
-
-class SpeedSweepOptions(StrictModel):
-    """A speed sweep of the model as it is: no options."""
-
-
-DESIGN_OPTIONS: dict[str, type[StrictModel]] = {
-    "full_factorial_2level": TwoLevelOptions,
-    "full_factorial": FullFactorialOptions,
-    "fractional_factorial": FractionalOptions,
-    "plackett_burman": PlackettBurmanOptions,
-    "lhs": LhsOptions,
-    "ccd": CcdOptions,
-    "box_behnken": BoxBehnkenOptions,
-    "cases": CasesOptions,
-    "speed_sweep": SpeedSweepOptions,
-}
 
 
 class DesignSpec(StrictModel):

@@ -19,9 +19,10 @@ Sections 1.3 (randomisation, replication, blocking), 6.8 (centre points), 7 (blo
 from __future__ import annotations
 
 import importlib.metadata
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, Literal
 
 import numpy as np
 import pandas as pd
@@ -31,7 +32,14 @@ from panto_doe.doe.factors import Factor, check_factors
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
 
-META_COLUMNS = ("std_order", "run_order", "block", "replicate", "center", "point_type")
+if TYPE_CHECKING:
+    from panto_doe.schema_base import StrictModel
+
+#: What a study gives for each factor of a design type: two bounds (``low``/``high``),
+#: levels or bounds (``levels``), or nothing (the design lists its points).
+FactorInput = Literal["low_high", "levels", "none"]
+#: A problem of a design's options: (path under ``design.options``, message, allowed).
+OptionsProblem = tuple[tuple[str | int, ...], str, str]
 
 
 def package_versions() -> dict[str, str]:
@@ -230,3 +238,62 @@ def assemble(
         natural[f.name] = f.to_natural(matrix[:, j])
     details = {"versions": package_versions(), **(info or {})}
     return Design(kind, factors, coded, natural, seed, details)
+
+
+@dataclass(frozen=True)
+class DesignType:
+    """A design type as a study names it (``design: {type: NAME, options: {...}}``).
+
+    Everything the study layer needs to know of a design lives here, so that adding a
+    design is one module (its builder and its ``DesignType``) and one line in
+    :data:`panto_doe.doe.designs.registry.DESIGN_TYPES`.
+
+    Attributes
+    ----------
+    name
+        The ``design.type`` of a study file.
+    options
+        The schema of ``design.options`` (a :class:`~panto_doe.schema_base.StrictModel`).
+    build
+        ``build(factors, options, seed) -> Design``; None for a design that lists its points
+        itself (explicit cases, the model as it is).
+    points
+        ``points(levels_per_factor, options)``: the number of design points from the options
+        alone (nothing built; a two-bound factor counts 2 levels), None when only the builder
+        can tell.
+    analyses
+        Analyses that fit the design, the first being the default.
+    min_factors
+        Least number of factors (0: the design takes none).
+    factor_input
+        What each factor must give (see :data:`FactorInput`).
+    two_level
+        The runs are ±1 factorial points: their defining relation is listed.
+    crossed
+        The points may be crossed with several run conditions (speeds).
+    distributions
+        Factors may carry a sampling distribution.
+    check
+        Consistency checks of the options beyond their schema, or None.
+    default_analyses
+        The default analyses from the factors' level counts, when they depend on them.
+    """
+
+    name: str
+    options: type[StrictModel]
+    build: Callable[[tuple[Factor, ...], Any, int], Design] | None
+    points: Callable[[Sequence[int], Any], int | None]
+    analyses: tuple[str, ...]
+    min_factors: int = 1
+    factor_input: FactorInput = "low_high"
+    two_level: bool = False
+    crossed: bool = False
+    distributions: bool = False
+    check: Callable[[Any], list[OptionsProblem]] | None = None
+    default_analyses: Callable[[Sequence[int]], tuple[str, ...]] | None = None
+
+    def defaults(self, levels_per_factor: Sequence[int]) -> tuple[str, ...]:
+        """The analyses run when a study names none."""
+        if self.default_analyses is not None:
+            return self.default_analyses(levels_per_factor)
+        return self.analyses[:1]
