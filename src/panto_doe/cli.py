@@ -19,9 +19,14 @@ import argparse
 import sys
 import traceback
 from collections.abc import Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING
 
+import panto_doe
+from panto_doe.doe.executors.common import WorkerSetupError
 from panto_doe.errors import InputError
+from panto_doe.io import output_folder
+from panto_doe.resources import resolve_experiment
 
 if TYPE_CHECKING:
     from panto_doe.study import RunSummary
@@ -112,8 +117,6 @@ def _folder_options(sub: argparse.ArgumentParser) -> None:
 def _version_text() -> str:
     """``panto-doe --version``: the package version, and Exudyn's without importing it."""
     import importlib.metadata
-
-    import panto_doe
 
     try:
         exudyn = importlib.metadata.version("exudyn")
@@ -291,6 +294,7 @@ def _failed_line(summary: RunSummary, args: argparse.Namespace) -> str:
 
 def _simulate(args: argparse.Namespace, quiet: bool) -> int:
     """``panto-doe simulate``: exit 0, or 1 when the solver fails on valid inputs."""
+    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
     from panto_doe import study
     from panto_doe.model.simulate import SimulationError
 
@@ -312,8 +316,17 @@ def _simulate(args: argparse.Namespace, quiet: bool) -> int:
     return EXIT_OK
 
 
+def _discrepancy(experiment_yaml: str, out: str) -> dict:
+    """Run the discrepancy workflow (:func:`panto_doe.discrepancy.run_discrepancy`) on an
+    experiment file or a shipped example's name (``free_decay_friction``); its summary."""
+    from panto_doe.discrepancy import run_discrepancy  # deferred: loads the model (Exudyn)
+
+    return run_discrepancy(resolve_experiment(experiment_yaml), output_folder(out))
+
+
 def _model_changes(args: argparse.Namespace) -> dict[str, object]:
     """``--param-set`` / ``--set`` of a study command as keyword arguments of the pipeline."""
+    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
     from panto_doe import study
 
     return {
@@ -323,6 +336,7 @@ def _model_changes(args: argparse.Namespace) -> dict[str, object]:
 
 
 def _dispatch(args: argparse.Namespace) -> int:
+    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
     from panto_doe import study
 
     quiet = bool(args.quiet)
@@ -339,6 +353,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             force=args.force,
             **_model_changes(args),
         )
+        # deferred: the report loads matplotlib (~0.7 s CPU)
         from panto_doe.report import key_line
 
         _say(quiet, key_line(summary.out_dir))
@@ -361,6 +376,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         )
         return EXIT_OK
     if args.command == "design":
+        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
         from panto_doe.study.design_text import design_text
 
         changes = _model_changes(args)
@@ -374,6 +390,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "simulate":
         return _simulate(args, quiet)
     if args.command == "en50318":
+        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
         from panto_doe.study.en50318 import RESULT_FILE, validate_reference
 
         result = validate_reference(args.out, study.parse_assignments(args.assignments))
@@ -391,8 +408,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             )
         return EXIT_OK if result.passed else EXIT_RUNS_FAILED
     if args.command == "compare":
-        from pathlib import Path
-
+        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
         from panto_doe.study.compare import compare_table3
 
         folders = {}
@@ -419,7 +435,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         out_dir = study.analyze(args.table, args.factors, args.response, args.out)
         _say(quiet, f"analysis written to {out_dir}")
         return EXIT_OK
-    summary = study.discrepancy(args.experiment, args.out)
+    summary = _discrepancy(args.experiment, args.out)
     named = summary.get("named_effect")
     _say(
         quiet,
@@ -450,8 +466,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as stop:  # --help, --version or a usage error (exit code 2)
         return stop.code if isinstance(stop.code, int) else EXIT_OK
-    from panto_doe.doe.executors.common import WorkerSetupError
-
     try:
         return _dispatch(args)
     except InputError as error:

@@ -55,7 +55,9 @@ def test_main_effects_orthogonal_to_each_other_interactions_and_quadratics(k: in
     x = _coded(k)
     gram = x.T @ x
     assert np.array_equal(gram, np.diag(np.diag(gram)))
-    second_order = [x[:, i] * x[:, j] for i, j in itertools.combinations_with_replacement(range(k), 2)]
+    second_order = [
+        x[:, i] * x[:, j] for i, j in itertools.combinations_with_replacement(range(k), 2)
+    ]
     assert np.array_equal(x.T @ np.column_stack(second_order), np.zeros((k, len(second_order))))
     assert np.array_equal(x.sum(axis=0), np.zeros(k))  # and to the intercept
 

@@ -387,7 +387,7 @@ def _check_scale(
 def load_experiment(path: str | Path) -> Experiment:
     """Read and validate an experiment YAML; raise InputError on any bad field, with the
     line of that field in the file (or the line and column of a measurement CSV)."""
-    from panto_doe.study.yamlsource import load_yaml
+    from panto_doe.yamlsource import load_yaml
 
     path = Path(path)
     source = load_yaml(path)

@@ -169,16 +169,19 @@ def _execute(
         return
     try:
         if backend == "serial":
+            # deferred: only the chosen backend's executor is imported (dask is optional)
             from panto_doe.doe.executors.serial import execute_serial
 
             yield from execute_serial(fn, versions, retries, tasks)
             return
         job = Job(_pickled("fn", fn), _pickled("versions", versions), timeout_s, retries)
         if backend == "local":
+            # deferred: only the chosen backend's executor is imported
             from panto_doe.doe.executors.local import execute_local
 
             yield from execute_local(job, tasks, workers)
         else:
+            # deferred: only the chosen backend's executor is imported (dask is optional)
             from panto_doe.doe.executors.dask_backend import execute_dask
 
             yield from execute_dask(job, tasks, workers, scheduler)

@@ -18,6 +18,7 @@ import numpy as np
 
 from panto_doe.io import atomic_write_bytes
 from panto_doe.model.assembly import build_model
+from panto_doe.model.catenary import fe
 from panto_doe.model.catenary import lumped as cat
 from panto_doe.model.forces import NUMPY_MATH
 from panto_doe.model.parameters import Parameters
@@ -106,8 +107,6 @@ def model_figure(
 def line_figure(parameters: Parameters, n_spans: int = 2, path: str | Path = "line.png") -> Path:
     """Draw the solved static shape of an FE line (``catenary.model: fe``): contact and
     messenger wire heights, droppers, supports; heights exaggerated against the length."""
-    from panto_doe.model.catenary import fe
-
     design = fe.static_design(parameters.catenary, n_spans)
     cp, x = parameters.catenary, design.mesh.x_m
     q = design.q_m.reshape(-1, 4)

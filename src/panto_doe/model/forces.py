@@ -62,6 +62,8 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from panto_doe.model.exudyn_loader import load_exudyn
+
 
 class MathNamespace(Protocol):
     """Operations a force law may use on its (scalar, array or symbolic) arguments."""
@@ -155,8 +157,6 @@ class _SymbolicMath:
     name = "symbolic"
 
     def __init__(self) -> None:
-        from panto_doe.model.exudyn_loader import load_exudyn
-
         self._s = load_exudyn().symbolic
 
     def _real(self, x: Any) -> Any:

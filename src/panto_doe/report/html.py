@@ -32,10 +32,20 @@ from panto_doe.report.reference import (
     run_agreement,
     typo_note,
 )
+from panto_doe.results_folder import (
+    ANALYSIS_ERRORS_FILE,
+    DESIGN_CODED_FILE,
+    DESIGN_FILE,
+    FIGURES_DIR,
+    REPORT_FILE,
+    RUNS_FILE,
+    TABLE3_AGREEMENT_FILE,
+    TABLE3_COMPARISON_FILE,
+    TABLE3_RUNS_FILE,
+    analysis_dir,
+    read_lock,
+)
 
-REPORT_FILE = "report.html"
-ANALYSIS_ERRORS_FILE = "analysis_errors.txt"
-FIGURES_DIR = "figures"
 #: Files of an analysis folder shown in their own sections (not as generic tables).
 NAMED_ANALYSIS_FILES = (
     "effects.csv",
@@ -48,13 +58,12 @@ NAMED_ANALYSIS_FILES = (
 )
 #: Tables of the results folder itself, shown in their own sections.
 _FOLDER_TABLES = (
-    "design.csv",
-    "design_coded.csv",
-    "runs.csv",
-    "table3_comparison.csv",
-    "table3_runs.csv",
+    DESIGN_FILE,
+    DESIGN_CODED_FILE,
+    RUNS_FILE,
+    TABLE3_COMPARISON_FILE,
+    TABLE3_RUNS_FILE,
 )
-TABLE3_AGREEMENT_FILE = "table3_agreement.json"
 #: Tables longer than this are folded (``<details>``) in the report.
 FOLD_ROWS = 20
 
@@ -237,7 +246,7 @@ def table3_agreement(out_dir: Path, runs: pd.DataFrame) -> dict[str, Any]:
     against the seed's values) and return the agreement."""
     table = compare_runs(runs)
     agreement = run_agreement(table)
-    atomic_write_text(out_dir / "table3_runs.csv", table.to_csv(index=False))
+    atomic_write_text(out_dir / TABLE3_RUNS_FILE, table.to_csv(index=False))
     atomic_write_text(
         out_dir / TABLE3_AGREEMENT_FILE,
         json.dumps(
@@ -254,7 +263,7 @@ def _reference(effects: pd.DataFrame, out_dir: Path, runs: pd.DataFrame | None) 
     same = int(comparison["same_sign"].fillna(False).sum())
     figure_dir = out_dir / FIGURES_DIR
     figures.save_figure(figures.reference_effects_figure(comparison), figure_dir, "table3")
-    atomic_write_text(out_dir / "table3_comparison.csv", comparison.to_csv(index=False))
+    atomic_write_text(out_dir / TABLE3_COMPARISON_FILE, comparison.to_csv(index=False))
     parts = [
         "<h3>Beside the seed's Table 3</h3>",
         f"<p>{html.escape(typo_note(comparison))}</p>",
@@ -467,13 +476,10 @@ def key_results(out_dir: Path) -> list[str]:
     """The numbers an engineer reads first, from the results folder: runs done, criteria,
     the largest effects with their verdict (or the stationary point of a response surface),
     the agreement with the seed's Table 3."""
-    from panto_doe.study.analysis import analysis_dir
-    from panto_doe.study.lock import read_lock
-
     out_dir = Path(out_dir)
     lock = read_lock(out_dir)
     study = lock["study"]
-    runs = _read_csv(out_dir / "runs.csv")
+    runs = _read_csv(out_dir / RUNS_FILE)
     if runs is None:
         return ["not run yet."]
     response = study["responses"][0]
@@ -620,13 +626,10 @@ def build_report(out_dir: Path) -> Path:
     InputError
         When ``out_dir`` is not a results folder.
     """
-    from panto_doe.study.analysis import analysis_dir
-    from panto_doe.study.lock import read_lock
-
     lock = read_lock(out_dir)
     study = lock["study"]
-    design = _read_csv(out_dir / "design.csv")
-    runs = _read_csv(out_dir / "runs.csv")
+    design = _read_csv(out_dir / DESIGN_FILE)
+    runs = _read_csv(out_dir / RUNS_FILE)
     sections = [
         f"<h1>{html.escape(study['name'])}</h1>",
         f'<p class="meta">Report built {datetime.now(UTC):%Y-%m-%d %H:%M} UTC from '

@@ -17,13 +17,10 @@ import pandas as pd
 from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
+from panto_doe.results_folder import ANALYSIS_ERRORS_FILE, RUNS_FILE, analysis_dir
 from panto_doe.study.binding import to_factor
 from panto_doe.study.checks import levels_per_factor
 from panto_doe.study.loading import LoadedStudy
-
-RUNS_FILE = "runs.csv"
-ANALYSIS_DIR = "analysis"
-ANALYSIS_ERRORS_FILE = "analysis_errors.txt"
 
 
 def analyses_of(loaded: LoadedStudy) -> list[str]:
@@ -32,12 +29,6 @@ def analyses_of(loaded: LoadedStudy) -> list[str]:
     if study.analysis.models is not None:
         return list(study.analysis.models)
     return list(DESIGN_TYPES[study.design.type].defaults(levels_per_factor(study)))
-
-
-def analysis_dir(out_dir: Path, response: str, responses: list[str]) -> Path:
-    """Where the analysis of ``response`` goes: the folder itself for the first response,
-    ``analysis/<response>/`` for the others."""
-    return out_dir if response == responses[0] else out_dir / ANALYSIS_DIR / response
 
 
 def response_unit(response: str) -> str | None:
@@ -54,6 +45,7 @@ def factor_units(loaded: LoadedStudy) -> dict[str, str]:
 
 
 def _factorial(loaded: LoadedStudy, table: Path, response: str, folder: Path) -> None:
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis import analyze_table
 
     pooling = loaded.study.analysis.pooling
@@ -71,6 +63,7 @@ def _factorial(loaded: LoadedStudy, table: Path, response: str, folder: Path) ->
 
 
 def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis import fit_response_surface
     from panto_doe.doe.analysis.factorial import dumps_strict
     from panto_doe.doe.plots import PlotLabels, contour_plot, residual_plots
@@ -113,6 +106,7 @@ def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, fo
 
 
 def _sensitivity(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis import lhs_sensitivity
 
     indices = lhs_sensitivity(runs, [f.name for f in loaded.study.factors], response)

@@ -10,11 +10,11 @@ from __future__ import annotations
 from collections.abc import Callable, Collection
 from typing import Any
 
-from panto_doe.errors import InputError, nearest
 from panto_doe.doe.designs.registry import DESIGN_TYPES
+from panto_doe.errors import InputError, nearest
 from panto_doe.study.schema import DistributionSpec, Study
 from panto_doe.study.validation import combine, field_path
-from panto_doe.study.yamlsource import Path_t, YamlSource
+from panto_doe.yamlsource import Path_t, YamlSource
 
 #: Run-condition fields a factor may vary (``path: run.speed_kmh``).
 RUN_FACTOR_PATHS = ("run.speed_kmh",)
@@ -119,6 +119,7 @@ def _check_run(study: Study, speed_factor: bool, problems: _Problems) -> None:
 
 def _check_run_rules(study: Study, problems: _Problems) -> None:
     """Spans, window and time step by the model's own rules (:mod:`panto_doe.model.run`)."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.run import check_spans, check_time_step
 
     try:
@@ -136,6 +137,7 @@ def resolved_spans(study: Study) -> tuple[int, list[int] | None]:
     """``(n_spans, eval_spans)`` of the study, the model's default number of spans when the
     file gives none (the window stays None: :func:`panto_doe.model.run.check_spans` takes
     the two middle spans)."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.run import DEFAULT_N_SPANS
 
     run = study.run

@@ -31,6 +31,7 @@ from panto_doe.report.reference import (
     normalise_term,
     run_agreement,
 )
+from panto_doe.results_folder import RUNS_FILE
 
 RESPONSE = "sum_std_N"
 LOW_ORDER = 2  # the summary's signs: main effects and two-factor interactions
@@ -38,7 +39,7 @@ LOW_ORDER = 2  # the summary's signs: main effects and two-factor interactions
 
 def _study(folder: Path) -> tuple[pd.DataFrame, dict[str, float], dict]:
     """(runs.csv, effects by term, Lenth dict) of one results folder."""
-    runs_file, effects_file = folder / "runs.csv", folder / "effects.csv"
+    runs_file, effects_file = folder / RUNS_FILE, folder / "effects.csv"
     for path in (runs_file, effects_file, folder / "lenth.json"):
         if not path.is_file():
             raise InputError(
@@ -86,6 +87,7 @@ def _summary(runs: pd.DataFrame, effects: dict[str, float], lenth: dict) -> dict
 
 def compare_table3(folders: dict[str, Path], out: Path) -> dict[str, dict]:
     """Compare the Table 3 studies in ``folders`` (label → results folder) with the seed."""
+    # deferred: the report loads matplotlib (~0.7 s CPU)
     from panto_doe.report.comparison import comparison_report
 
     studies = {label: _study(Path(folder)) for label, folder in folders.items()}

@@ -19,6 +19,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
+from panto_doe import resources
 from panto_doe.io import atomic_write_text, output_folder
 
 REFERENCE_SET = "en50318_2002_reference"
@@ -41,8 +42,6 @@ class Validation:
 
 def load_ranges(path: Path | None = None) -> dict[str, Any]:
     """The acceptance ranges: ``{"source", "speeds_kmh", "quantities": {q: {...}}}``."""
-    from panto_doe import resources
-
     path = path or resources.data_dir() / RANGES_NAME
     return yaml.safe_load(path.read_text(encoding="utf-8"))
 
@@ -83,6 +82,8 @@ def validate_reference(
     A value is inside when, rounded to 0.1 (the ranges' resolution is 1 N, 1 mm), it lies
     within [low, high].
     """
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds),
+    # the report matplotlib
     from panto_doe.model import RunConditions, load_parameter_set, simulate
     from panto_doe.model.filters import lowpass
     from panto_doe.model.simulate import lowpass_hz

@@ -14,14 +14,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError, nearest
 from panto_doe.resources import resolve_study
-from panto_doe.study.checks import check_study, resolved_spans
-from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.schema_base import StrictModel
+from panto_doe.study.checks import check_study, resolved_spans
 from panto_doe.study.schema import Study
 from panto_doe.study.validation import errors_from_validation, field_path
-from panto_doe.study.yamlsource import YamlSource, load_yaml, parse_yaml
+from panto_doe.yamlsource import YamlSource, load_yaml, parse_yaml
 
 #: Statistics of each contact-force signal in ``SimulationResult.metrics`` (the model
 #: contract in docs/architecture.md) and their flat names ``total.mean_N`` ….
@@ -100,6 +100,7 @@ def resolve_parameter_set(reference: str, base_dir: Path) -> str:
 
 def load_parameters(reference: str) -> Any:
     """The parameter set ``reference`` (a name or a path), through the model's loader."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.parameters import load_parameter_set
 
     return load_parameter_set(reference)
@@ -122,6 +123,7 @@ def _parameters_or_error(study: Study, source: YamlSource, reference: str) -> An
 def _with_run_defaults(study: Study) -> Study:
     """The checked study with the spans and window the model takes when the file gives
     none (:func:`panto_doe.model.run.check_spans`), so the lock and report state them."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.run import check_spans
 
     n_spans, eval_spans = resolved_spans(study)

@@ -15,14 +15,12 @@ from typing import Any
 
 import yaml
 
-from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
+from panto_doe.results_folder import LOCK_FILE, LOCK_FORMAT
 from panto_doe.study.binding import DesignTable
 from panto_doe.study.checks import speeds_of
 from panto_doe.study.loading import LoadedStudy, load_parameters
 
-LOCK_FILE = "study.lock.yaml"
-LOCK_FORMAT = 1
 #: Packages whose versions are recorded with the results.
 RECORDED_PACKAGES = (
     "panto_doe",
@@ -95,23 +93,3 @@ def write_lock(out_dir: Path, document: dict[str, Any]) -> Path:
     """Write ``study.lock.yaml`` atomically."""
     text = yaml.safe_dump(_plain(document), sort_keys=False, allow_unicode=True, width=100)
     return atomic_write_text(out_dir / LOCK_FILE, text)
-
-
-def read_lock(results_dir: Path) -> dict[str, Any]:
-    """Read the lock of a results folder (InputError when the folder has none)."""
-    path = results_dir / LOCK_FILE
-    if not path.is_file():
-        raise InputError(
-            "not a results folder (no study.lock.yaml)",
-            file=str(results_dir),
-            allowed="a folder written by 'panto-doe run' or 'panto-doe design'",
-        )
-    try:
-        document = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as error:
-        raise InputError(f"unreadable lock file: {error}", file=str(path)) from None
-    if not isinstance(document, dict) or document.get("lock_format") != LOCK_FORMAT:
-        raise InputError(
-            "unknown lock format", file=str(path), allowed=f"lock_format: {LOCK_FORMAT}"
-        )
-    return document

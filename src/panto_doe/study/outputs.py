@@ -13,17 +13,22 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from panto_doe.study.analysis import ANALYSIS_DIR, ANALYSIS_ERRORS_FILE, RUNS_FILE
-from panto_doe.study.lock import LOCK_FILE
+from panto_doe.results_folder import (
+    ANALYSIS_DIR,
+    ANALYSIS_ERRORS_FILE,
+    CACHE_DIR,
+    DESIGN_CODED_FILE,
+    DESIGN_FILE,
+    FIGURES_DIR,
+    LOCK_FILE,
+    REPORT_FILE,
+    RUNS_FILE,
+    TABLE3_AGREEMENT_FILE,
+    TABLE3_COMPARISON_FILE,
+    TABLE3_RUNS_FILE,
+)
 from panto_doe.study.owner import OWNER_FILE
 from panto_doe.study.timeseries import TIMESERIES_DIR, TIMESERIES_FILES
-
-CACHE_DIR = "cache"
-#: As in panto_doe.report.html (not imported: it pulls in matplotlib).
-REPORT_FILE = "report.html"
-FIGURES_DIR = "figures"
-DESIGN_FILE = "design.csv"
-DESIGN_CODED_FILE = "design_coded.csv"
 
 _FIGURE_FORMATS = ("png", "svg")
 #: Written in the folder itself and in ``analysis/<response>/`` (doe.analysis.write_analysis,
@@ -68,9 +73,9 @@ STUDY_FILES = (
     "design_coded.parquet",
     "runs.parquet",
     REPORT_FILE,
-    "table3_comparison.csv",
-    "table3_runs.csv",
-    "table3_agreement.json",
+    TABLE3_COMPARISON_FILE,
+    TABLE3_RUNS_FILE,
+    TABLE3_AGREEMENT_FILE,
 )
 #: Written by the report in ``figures/``.
 REPORT_FIGURES = tuple(

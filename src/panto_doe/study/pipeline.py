@@ -27,16 +27,18 @@ import yaml
 import panto_doe
 from panto_doe.errors import InputError
 from panto_doe.io import output_folder, write_table
-from panto_doe.study.analysis import RUNS_FILE, analyse
-from panto_doe.study.binding import DesignTable, design_table, run_inputs
-from panto_doe.study.loading import METRIC_NAMES, LoadedStudy, load_parameters, load_study
-from panto_doe.study.lock import LOCK_FILE, lock_document, write_lock
-from panto_doe.study.outputs import (
+from panto_doe.results_folder import (
     CACHE_DIR,
     DESIGN_CODED_FILE,
     DESIGN_FILE,
-    clear_study_files,
+    LOCK_FILE,
+    RUNS_FILE,
 )
+from panto_doe.study.analysis import analyse
+from panto_doe.study.binding import DesignTable, design_table, run_inputs
+from panto_doe.study.loading import METRIC_NAMES, LoadedStudy, load_parameters, load_study
+from panto_doe.study.lock import lock_document, write_lock
+from panto_doe.study.outputs import clear_study_files
 from panto_doe.study.owner import own_folder
 from panto_doe.study.timeseries import check_kept_runs, keep_timeseries
 
@@ -200,6 +202,7 @@ def run_table(table: DesignTable, batch: pd.DataFrame) -> pd.DataFrame:
 
 
 def _evaluate() -> Callable[[dict[str, Any]], dict[str, float]]:
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model import evaluate
 
     return evaluate
@@ -221,6 +224,7 @@ def execute(
     Returns the run table and the ids of runs whose failure or timeout was reported from
     the cache (none with ``retry_failed``).
     """
+    # deferred: the runner and its executors take ~0.35 s CPU to import
     from panto_doe.doe.cache import ResultCache, cache_key
     from panto_doe.doe.runner import run_batch
 
@@ -284,6 +288,7 @@ def run(
     file; they are checked before any run and recorded in ``study.lock.yaml``
     (``command_line``) and the report.
     """
+    # deferred: the report loads matplotlib (~0.7 s CPU)
     from panto_doe.report import build_report
 
     loaded, table = validate(study_file, parameter_set=parameter_set, overrides=overrides)
@@ -309,6 +314,7 @@ def run(
 
 def report(results_dir: str | Path) -> Path:
     """Rebuild ``report.html`` (and its figures) from a results folder alone."""
+    # deferred: the report loads matplotlib (~0.7 s CPU)
     from panto_doe.report import build_report
 
     return build_report(Path(results_dir))

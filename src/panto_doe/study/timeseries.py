@@ -58,6 +58,7 @@ def kept_runs(loaded: LoadedStudy, runs: pd.DataFrame) -> dict[str, list[str]]:
 
 def _simulate(inputs: dict[str, Any]) -> pd.DataFrame:
     """The time series of one run, from the runner's inputs (as model.evaluate reads them)."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model import RunConditions, load_parameter_set, simulate
 
     parameters = load_parameter_set(inputs["parameter_set"]).with_overrides(
@@ -74,6 +75,7 @@ def keep_timeseries(
     Earlier ``timeseries/r*.csv`` of runs no longer kept are removed, so the folder shows
     this run's choice only. Nothing is done when the study keeps none.
     """
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis.factorial import dumps_strict
 
     if not loaded.study.keep_timeseries:
@@ -82,6 +84,7 @@ def keep_timeseries(
     folder.mkdir(parents=True, exist_ok=True)
     kept = kept_runs(loaded, runs)
     inputs = dict(zip(table.run_ids, run_inputs(loaded, table), strict=True))
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model import SimulationError
 
     written = []

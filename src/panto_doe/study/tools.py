@@ -1,8 +1,7 @@
-"""Single-run and table tools behind ``panto-doe simulate``, ``analyze`` and ``discrepancy``.
+"""Single-run and table tools behind ``panto-doe simulate`` and ``analyze``.
 
 ``simulate`` runs the model once and writes ``timeseries.csv``, ``metrics.json`` and a
-contact-force figure; ``analyze`` and ``discrepancy`` hand over to the DOE analysis and the
-discrepancy workflow.
+contact-force figure; ``analyze`` hands over to the DOE analysis.
 """
 
 from __future__ import annotations
@@ -14,7 +13,6 @@ from typing import TYPE_CHECKING
 
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text, output_folder
-from panto_doe.resources import resolve_experiment
 
 if TYPE_CHECKING:
     from panto_doe.model.run import RunConditions
@@ -76,6 +74,7 @@ def _run_conditions(
     time_step_s: float | None,
 ) -> RunConditions:
     """The run conditions of ``simulate`` by the model's rules; errors name the option."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model import RunConditions
 
     given = {"n_spans": n_spans, "eval_spans": eval_spans, "time_step_s": time_step_s}
@@ -130,6 +129,8 @@ def simulate(
         )
     run = _run_conditions(speed_kmh, n_spans, eval_spans, time_step_s)
     folder = output_folder(out)
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds),
+    # the report matplotlib
     from panto_doe.model import load_parameter_set
     from panto_doe.model import simulate as simulate_model
     from panto_doe.report.figures import contact_force_figure, save_figure
@@ -147,6 +148,7 @@ def simulate(
 
 def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: str | Path) -> Path:
     """Analyse any design table (see :func:`panto_doe.doe.analysis.analyze_table`)."""
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis import analyze_table
 
     table = Path(table_csv)
@@ -156,13 +158,3 @@ def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: s
         raise InputError("file not found", file=str(table), allowed="an existing CSV file")
     analyze_table(table, list(factors), response, output_folder(out))
     return Path(out)
-
-
-def discrepancy(experiment_yaml: str | Path, out: str | Path) -> dict:
-    """Run the discrepancy workflow (see :func:`panto_doe.discrepancy.run_discrepancy`) on an
-    experiment file or a shipped example's name (``free_decay_friction``); return its summary
-    (``verdict``, ``named_effect``, ``gap_before``, ``gap_after``, …)."""
-    from panto_doe.discrepancy import run_discrepancy
-
-    experiment = resolve_experiment(experiment_yaml)
-    return run_discrepancy(experiment, output_folder(out))

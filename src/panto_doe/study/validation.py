@@ -1,6 +1,6 @@
 """Turn schema violations of a study file into :class:`~panto_doe.errors.InputError`.
 
-Each error names the file, the line (from :mod:`panto_doe.study.yamlsource`), the field as a
+Each error names the file, the line (from :mod:`panto_doe.yamlsource`), the field as a
 dotted path, the value found and what is allowed; an unknown key comes with the nearest
 valid name.
 """
@@ -15,7 +15,7 @@ from typing import Any
 from pydantic import BaseModel, ValidationError
 
 from panto_doe.errors import InputError, nearest
-from panto_doe.study.yamlsource import Path_t, YamlSource
+from panto_doe.yamlsource import Path_t, YamlSource
 
 _MISSING = object()
 

@@ -66,7 +66,9 @@ def _quadratic_character(p: int, e: int) -> np.ndarray:
     n = next(r for r in range(2, p) if pow(r, (p - 1) // 2, p) == p - 1) if e == 2 else 0
     index = np.arange(p**e)
     a, b = index % p, index // p  # b = 0 in GF(p)
-    squares = {int((x * x + n * y * y) % p + (2 * x * y % p) * p) for x, y in zip(a, b)}
+    squares = {
+        int((x * x + n * y * y) % p + (2 * x * y % p) * p) for x, y in zip(a, b, strict=True)
+    }
     squares.discard(0)
     da = (a[:, None] - a[None, :]) % p
     db = (b[:, None] - b[None, :]) % p

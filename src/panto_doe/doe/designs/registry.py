@@ -259,6 +259,4 @@ _BUILT_IN = (
 )
 
 #: Every design type by its name, in the order error messages list them.
-DESIGN_TYPES: dict[str, DesignType] = {
-    t.name: t for t in (*_BUILT_IN, DEFINITIVE_SCREENING)
-}
+DESIGN_TYPES: dict[str, DesignType] = {t.name: t for t in (*_BUILT_IN, DEFINITIVE_SCREENING)}
