@@ -26,7 +26,7 @@ import panto_doe
 from panto_doe.doe.executors.common import WorkerSetupError
 from panto_doe.errors import InputError
 from panto_doe.io import output_folder
-from panto_doe.resources import resolve_experiment
+from panto_doe.resources import DEFAULT_PARAMETER_SET, resolve_experiment
 
 if TYPE_CHECKING:
     from panto_doe.study import RunSummary
@@ -210,8 +210,8 @@ def build_parser() -> argparse.ArgumentParser:
     simulate = command("simulate", "one run: timeseries.csv, metrics.json and a figure")
     simulate.add_argument(
         "--param-set",
-        default="larsson_drugge_table1",
-        help="parameter-set name or YAML path (default larsson_drugge_table1)",
+        default=DEFAULT_PARAMETER_SET,
+        help=f"parameter-set name or YAML path (default {DEFAULT_PARAMETER_SET})",
     )
     simulate.add_argument(
         "--set",

@@ -21,6 +21,9 @@ from panto_doe.errors import InputError, nearest
 DATA_PACKAGE = "panto_doe.data"
 STUDIES_PACKAGE = "panto_doe.studies"
 YAML_SUFFIXES = (".yaml", ".yml")
+#: The parameter set used when none is named: the seed's Table 1 pantograph on the lumped
+#: catenary (``data/parameter_sets/larsson_drugge_table1.yaml``).
+DEFAULT_PARAMETER_SET = "larsson_drugge_table1"
 
 
 def _folder(package: str) -> Path:

@@ -15,7 +15,7 @@ from panto_doe.model import (
     load_parameter_set,
     load_table2_ranges,
 )
-from panto_doe.model.parameters import PARAMETER_SET_DIR, VALID_PATHS
+from panto_doe.model.parameters import PARAMETER_SET_DIR, VALID_PATHS, table2_range
 
 REQUIRED_HEAD_SUSPENSION = (
     "preload_N",
@@ -69,6 +69,12 @@ def test_table2_ranges():
         "F": ("head_suspension.friction_N", 0.1, 1.0),
         "S": ("head_suspension.end_stop_distance_m", 0.03, 0.04),
     }
+
+
+def test_table2_range_by_path():
+    assert table2_range("head_suspension.friction_N") == (0.1, 1.0)
+    with pytest.raises(InputError, match="no range"):
+        table2_range("head_suspension.preload_N")
 
 
 def test_overrides_apply_and_keep_original():

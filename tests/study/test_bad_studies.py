@@ -171,6 +171,13 @@ CASES = [
         "options",
     ),
     (
+        "five_pantographs",
+        "  n_spans: 12",
+        "  n_spans: 12\n  trailing_pantographs_m: [50.0, 100.0, 150.0, 200.0]",
+        "run.trailing_pantographs_m",
+        "trailing_pantographs_m",
+    ),
+    (
         "definitive_screening_of_two_factors",
         "type: full_factorial_2level",
         "type: definitive_screening",

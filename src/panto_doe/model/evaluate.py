@@ -5,20 +5,22 @@ from __future__ import annotations
 from typing import Any
 
 from panto_doe.errors import InputError
+from panto_doe.model.metrics import STATISTICS, SUM_STD
 from panto_doe.model.parameters import load_parameter_set
 from panto_doe.model.run import RunConditions
-from panto_doe.model.simulate import STATISTICS, simulate
+from panto_doe.model.simulate import simulate
+from panto_doe.resources import DEFAULT_PARAMETER_SET
 
 INPUT_KEYS = ("parameter_set", "overrides", "run")
 
 
 def flatten_metrics(metrics: dict[str, Any]) -> dict[str, float]:
     """Nested metrics → ``{"total.mean_N": .., ..., "sum_std_N": ..}``."""
-    flat = {"sum_std_N": float(metrics["sum_std_N"])}
+    flat = {SUM_STD: float(metrics[SUM_STD])}
     for key, value in metrics.items():
         if isinstance(value, dict):
             flat.update({f"{key}.{stat}": float(value[stat]) for stat in STATISTICS})
-        elif key != "sum_std_N":
+        elif key != SUM_STD:
             flat[key] = float(value)
     return flat
 
@@ -51,7 +53,7 @@ def evaluate(inputs: dict[str, Any]) -> dict[str, float]:
             raise InputError("unknown input", field=str(key), allowed=", ".join(INPUT_KEYS))
     if "run" not in inputs or not isinstance(inputs["run"], dict):
         raise InputError("missing mapping", field="run", allowed="{speed_kmh: ..., ...}")
-    parameters = load_parameter_set(inputs.get("parameter_set", "larsson_drugge_table1"))
+    parameters = load_parameter_set(inputs.get("parameter_set", DEFAULT_PARAMETER_SET))
     parameters = parameters.with_overrides(dict(inputs.get("overrides") or {}))
     run = RunConditions.from_dict(inputs["run"])
     return flatten_metrics(simulate(parameters, run).metrics)

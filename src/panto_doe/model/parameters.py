@@ -405,3 +405,17 @@ def load_table2_ranges(path: str | Path = TABLE2_RANGES_FILE) -> dict[str, Facto
         high = _check_value(dotted, entry["high"], file=file)
         ranges[symbol] = FactorRange(symbol, dotted, low, high, str(entry["unit"]), source)
     return ranges
+
+
+def table2_range(path: str) -> tuple[float, float]:
+    """``(low, high)`` of seed Table 2 for a dotted parameter path
+    (``head_suspension.friction_N`` → (0.1, 1.0)); InputError when Table 2 has none."""
+    ranges = {r.path: (r.low, r.high) for r in load_table2_ranges().values()}
+    if path not in ranges:
+        raise InputError(
+            "seed Table 2 gives no range for this parameter",
+            field="path",
+            value=path,
+            allowed=", ".join(ranges),
+        )
+    return ranges[path]

@@ -25,10 +25,9 @@ from panto_doe.model.assembly import BuiltModel, build_model
 from panto_doe.model.catenary import CATENARY_KINDS
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.filters import lowpass
+from panto_doe.model.metrics import SUM_STD, SUPPORT_UPLIFT
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
-
-STATISTICS = ("mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N", "loss_share")
 
 
 class SimulationError(RuntimeError):
@@ -158,10 +157,10 @@ def compute_metrics(
         if lowpass_hz > 0:
             force = lowpass(time_s, force, lowpass_hz)
         metrics[key] = contact_statistics(force[window])
-    metrics["sum_std_N"] = float(sum(metrics[n]["std_N"] for n in names))
+    metrics[SUM_STD] = float(sum(metrics[n]["std_N"] for n in names))
     uplift = _support_uplift_mm(timeseries, span_length_m, eval_spans)
     if uplift is not None:
-        metrics["uplift_at_support_max_mm"] = uplift
+        metrics[SUPPORT_UPLIFT] = uplift
     return metrics
 
 

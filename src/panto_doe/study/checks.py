@@ -118,9 +118,20 @@ def _check_run(study: Study, speed_factor: bool, problems: _Problems) -> None:
 
 
 def _check_run_rules(study: Study, problems: _Problems) -> None:
-    """Spans, window and time step by the model's own rules (:mod:`panto_doe.model.run`)."""
+    """Spans, window, time step and pantograph count by the model's own rules
+    (:mod:`panto_doe.model.run`, :data:`panto_doe.model.metrics.MAX_PANTOGRAPHS`)."""
     # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.metrics import MAX_PANTOGRAPHS
     from panto_doe.model.run import check_spans, check_time_step
+
+    trailing = study.run.trailing_pantographs_m
+    if len(trailing) >= MAX_PANTOGRAPHS:
+        problems.add(
+            ("run", "trailing_pantographs_m"),
+            f"{len(trailing)} trailing pantographs",
+            f"at most {MAX_PANTOGRAPHS - 1} behind the leading one",
+            trailing,
+        )
 
     try:
         check_spans(*resolved_spans(study))

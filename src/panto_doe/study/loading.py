@@ -23,24 +23,6 @@ from panto_doe.study.schema import Study
 from panto_doe.study.validation import errors_from_validation, field_path
 from panto_doe.yamlsource import YamlSource, load_yaml, parse_yaml
 
-#: Statistics of each contact-force signal in ``SimulationResult.metrics`` (the model
-#: contract in docs/architecture.md) and their flat names ``total.mean_N`` ….
-FORCE_STATISTICS = ("mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N", "loss_share")
-#: ``front``/``rear``: the WBL88 strips; ``head``: the lumped-mass pantograph's contact;
-#: with several pantographs (``run.trailing_pantographs_m``) prefixed ``p1_`` … ``p4_``.
-CONTACT_SIGNALS = ("front", "rear", "head")
-MAX_PANTOGRAPHS = 4
-FORCE_SIGNALS = (
-    "total",
-    *CONTACT_SIGNALS,
-    *(f"p{i}_{c}" for i in range(1, MAX_PANTOGRAPHS + 1) for c in CONTACT_SIGNALS),
-)
-METRIC_NAMES: tuple[str, ...] = (
-    *(f"{signal}.{stat}" for signal in FORCE_SIGNALS for stat in FORCE_STATISTICS),
-    "sum_std_N",
-    "uplift_at_support_max_mm",  # FE line only: largest contact-wire uplift at a support
-)
-
 
 @dataclass(frozen=True)
 class LoadedStudy:
@@ -245,6 +227,9 @@ def study_from_source(
         options = options_model.model_validate(study.design.options)
     except ValidationError as error:
         raise errors_from_validation(error, options_model, source, ("design", "options")) from None
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.metrics import METRIC_NAMES
+
     reference = resolve_parameter_set(study.model.parameter_set, file.parent)
     check_study(
         study,

@@ -36,7 +36,7 @@ from panto_doe.results_folder import (
 )
 from panto_doe.study.analysis import analyse
 from panto_doe.study.binding import DesignTable, design_table, run_inputs
-from panto_doe.study.loading import METRIC_NAMES, LoadedStudy, load_parameters, load_study
+from panto_doe.study.loading import LoadedStudy, load_parameters, load_study
 from panto_doe.study.lock import lock_document, write_lock
 from panto_doe.study.outputs import clear_study_files
 from panto_doe.study.owner import own_folder
@@ -195,6 +195,9 @@ def run_table(table: DesignTable, batch: pd.DataFrame) -> pd.DataFrame:
     One row per run in standard order; factor columns named as in the study, responses by
     their metric names (units in the names), ``status`` (ok | failed | timeout), ``error``.
     """
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.metrics import METRIC_NAMES
+
     responses = [c for c in METRIC_NAMES if c in batch.columns]
     kept = batch[["run_id", *responses, *RECORD_COLUMNS]]
     merged = table.natural.merge(kept, on="run_id", how="left", validate="one_to_one")

@@ -84,8 +84,8 @@ class RunSpec(StrictModel):
     )
     trailing_pantographs_m: list[float] = Field(
         default_factory=list,
-        max_length=3,
-        description="distances [m] of up to 3 further pantographs behind the leading one",
+        description="distances [m] of further pantographs behind the leading one (the "
+        "model's limit: panto_doe.model.metrics.MAX_PANTOGRAPHS in all)",
     )
     configuration: Literal["full", "reduced"] | None = Field(
         default=None,

@@ -13,13 +13,13 @@ from typing import TYPE_CHECKING
 
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text, output_folder
+from panto_doe.resources import DEFAULT_PARAMETER_SET
 
 if TYPE_CHECKING:
     from panto_doe.model.run import RunConditions
 
 TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
-DEFAULT_PARAMETER_SET = "larsson_drugge_table1"
 
 
 def parse_assignments(assignments: Sequence[str], option: str = "--set") -> dict[str, float]:
