@@ -12,47 +12,39 @@ About 16 runs × 5 s on 2 workers.
 
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
-import yaml
 
+from panto_doe.doe.analysis import analyze_factorial
 from panto_doe.doe.runner import run_batch
 from panto_doe.model import evaluate
-
-ROOT = Path(__file__).resolve().parents[1]
-SCRIPT = ROOT / "scripts" / "calibrate_table3.py"
-# the reference study's step (5e-4 s: Table 2 corners lose contact, data/model_assumptions.md)
-STUDY = yaml.safe_load((ROOT / "studies" / "larsson_drugge_table3.yaml").read_text())
-
-
-def _calibration_module():
-    spec = importlib.util.spec_from_file_location("calibrate_table3", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
+from panto_doe.report.reference import FACTORS, REFERENCE_NAME, TABLE3_RESPONSE
+from panto_doe.study import validate
+from panto_doe.study.binding import DesignTable, run_inputs
 
 
 @pytest.fixture(scope="module")
-def table3_values() -> np.ndarray:
-    cal = _calibration_module()
-    runs = cal.table3_runs({}, n_spans=cal.SEED_SPANS)  # shipped values, seed's 12 spans
-    for run in runs:
-        run["run"]["time_step_s"] = STUDY["run"]["time_step_s"]
+def design() -> DesignTable:
+    return validate(REFERENCE_NAME)[1]  # the shipped reference study, standard order
+
+
+@pytest.fixture(scope="module")
+def table3_values(design: DesignTable) -> np.ndarray:
+    loaded, _ = validate(REFERENCE_NAME)
+    runs = run_inputs(loaded, design)  # shipped values, seed's 12 spans, the study's step
     table = run_batch(evaluate, runs, workers=2, timeout_s=300.0, progress=False)
     assert (table["status"] == "ok").all(), table.loc[table["status"] != "ok", "error"].tolist()
-    values = table[cal.RESPONSE].to_numpy(float)
+    values = table[TABLE3_RESPONSE].to_numpy(float)
     assert np.isfinite(values).all()
     return values
 
 
 @pytest.fixture(scope="module")
-def table3_effects(table3_values: np.ndarray) -> dict[str, float]:
-    return _calibration_module().effects_of(table3_values)
+def table3_effects(design: DesignTable, table3_values: np.ndarray) -> dict[str, float]:
+    data = design.coded[["std_order", *FACTORS]].copy()
+    data[TABLE3_RESPONSE] = table3_values
+    effects = analyze_factorial(data, list(FACTORS), TABLE3_RESPONSE, coded=True).effects.table
+    return dict(zip(effects["term"], effects["effect"].astype(float), strict=True))
 
 
 @pytest.mark.slow
@@ -77,5 +69,5 @@ def test_effect_sign_as_in_table3(table3_effects: dict[str, float], term: str, s
 def test_damping_and_friction_are_the_two_largest_main_effects(
     table3_effects: dict[str, float],
 ) -> None:
-    main = {t: abs(table3_effects[t]) for t in ("C", "K", "F", "S")}
+    main = {t: abs(table3_effects[t]) for t in FACTORS}
     assert sorted(main, key=main.get, reverse=True)[:2] in (["C", "F"], ["F", "C"]), main

@@ -92,5 +92,5 @@ def test_python_and_symbolic_user_functions_give_the_same_run():
     py = simulate(params, RunConditions(force_backend="python", **run))
     sy = simulate(params, RunConditions(force_backend="symbolic", **run))
     for column in ("contact_force_front_N", "contact_force_rear_N", "travel_front_left_m"):
-        # notes/exudyn.md measured bit-identical results; 1e-9 N leaves room for FMA rounding
+        # the same law in double precision either way; 1e-9 N leaves room for FMA rounding
         np.testing.assert_allclose(py.timeseries[column], sy.timeseries[column], rtol=0, atol=1e-9)

@@ -52,7 +52,7 @@ def test_reference_report_on_the_seed_values(tmp_path: Path) -> None:
     finds every printed sign except C:S, which the paper's values contradict."""
     from panto_doe.report import build_report
     from panto_doe.report.reference import TABLE3_VALUES_N
-    from panto_doe.study import design, load_study
+    from panto_doe.study import design, validate
     from panto_doe.study.analysis import analyse
 
     study_file = Path(__file__).parents[2] / "studies" / "larsson_drugge_table3.yaml"
@@ -64,7 +64,8 @@ def test_reference_report_on_the_seed_values(tmp_path: Path) -> None:
     runs["total.std_N"] = values / 2.0
     runs["status"] = "ok"
     runs.to_csv(out / "runs.csv", index=False)
-    analyse(load_study(study_file), out)
+    loaded, table = validate(study_file)
+    analyse(loaded, out, runs, table)
     text = build_report(out).read_text()
     assert "Signs as in the seed&#x27;s Table 3: 14 of 15 effects" in text
     comparison = pd.read_csv(out / "table3_comparison.csv").set_index("term")

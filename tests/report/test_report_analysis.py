@@ -20,7 +20,7 @@ from panto_doe.report.reference import (
     run_agreement,
     typo_note,
 )
-from panto_doe.study import design, load_study
+from panto_doe.study import design, validate
 from panto_doe.study.analysis import analyse
 
 STUDIES = Path(__file__).parents[2] / "studies"
@@ -43,7 +43,8 @@ def fill(study: str, out: Path, response) -> Path:
     runs["total.stat_min_N"] = runs["total.mean_N"] - 3 * runs["total.std_N"]
     runs["status"] = "ok"
     runs.to_csv(folder / "runs.csv", index=False)
-    analyse(load_study(STUDIES / f"{study}.yaml"), folder)
+    loaded, table = validate(STUDIES / f"{study}.yaml")
+    analyse(loaded, folder, runs, table)
     build_report(folder)
     return folder
 

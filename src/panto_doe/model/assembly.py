@@ -103,7 +103,7 @@ def build_model(
     Returns
     -------
     BuiltModel
-        Call :meth:`BuiltModel.reset` when done (memory, notes/exudyn.md).
+        Call :meth:`BuiltModel.reset` when done (memory, tests/model/test_memory.py).
     """
     backend = force_backend or run.force_backend
     if backend not in FORCE_BACKENDS:

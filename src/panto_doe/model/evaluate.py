@@ -6,7 +6,7 @@ from typing import Any
 
 from panto_doe.errors import InputError
 from panto_doe.model.metrics import STATISTICS, SUM_STD
-from panto_doe.model.parameters import load_parameter_set
+from panto_doe.model.parameters import Parameters, load_parameter_set
 from panto_doe.model.run import RunConditions
 from panto_doe.model.simulate import simulate
 from panto_doe.resources import DEFAULT_PARAMETER_SET
@@ -48,12 +48,23 @@ def evaluate(inputs: dict[str, Any]) -> dict[str, float]:
     panto_doe.model.simulate.SimulationError
         The run did not converge or hit its time limit.
     """
+    _check_inputs(inputs)
+    parameters = load_parameter_set(inputs.get("parameter_set", DEFAULT_PARAMETER_SET))
+    return evaluate_with(parameters, inputs)
+
+
+def evaluate_with(parameters: Parameters, inputs: dict[str, Any]) -> dict[str, float]:
+    """:func:`evaluate` on a parameter set the caller has loaded (a study loads its set once
+    and binds it with :func:`functools.partial`); ``inputs["parameter_set"]`` only names it."""
+    _check_inputs(inputs)
+    parameters = parameters.with_overrides(dict(inputs.get("overrides") or {}))
+    run = RunConditions.from_dict(inputs["run"])
+    return flatten_metrics(simulate(parameters, run).metrics)
+
+
+def _check_inputs(inputs: dict[str, Any]) -> None:
     for key in inputs:
         if key not in INPUT_KEYS:
             raise InputError("unknown input", field=str(key), allowed=", ".join(INPUT_KEYS))
     if "run" not in inputs or not isinstance(inputs["run"], dict):
         raise InputError("missing mapping", field="run", allowed="{speed_kmh: ..., ...}")
-    parameters = load_parameter_set(inputs.get("parameter_set", DEFAULT_PARAMETER_SET))
-    parameters = parameters.with_overrides(dict(inputs.get("overrides") or {}))
-    run = RunConditions.from_dict(inputs["run"])
-    return flatten_metrics(simulate(parameters, run).metrics)

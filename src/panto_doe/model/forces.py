@@ -10,8 +10,8 @@ Python ``if``, ``max``, ``abs`` or ``math.*``. The same code therefore yields
   discrepancy rig model, plots and tests),
 - an Exudyn symbolic expression (``symbolic_math()``, recorded by
   ``exudyn.advancedUtilities.CreateSymbolicUserFunction``; a Python ``if`` or ``math.tanh``
-  on a symbolic value would be evaluated once at recording time and frozen silently,
-  see /work/shared/notes/exudyn.md).
+  on a symbolic value would be evaluated once at recording time and frozen silently;
+  tests/model/test_forces.py runs both backends on the same model).
 
 Head-suspension law (seed: Larsson & Drugge, Fig. 4 and text; extensions are off at 0)
 -------------------------------------------------------------------------------------
@@ -34,7 +34,7 @@ c2 = quadratic_damping_Ns2_per_m2.
 
 ``r_e`` is :func:`smooth_ramp`, a C¹ ramp that equals ``max(x, 0)`` outside ``|x| <= e``
 and is a parabola inside: the end-stop kink is rounded over ±e (an unrounded kink made the
-Newton solver hang, notes/domain.md), and the top stop starts exactly at z = 0 because its
+Newton solver hang, data/model_assumptions.md), and the top stop starts exactly at z = 0 because its
 ramp is shifted by e. Coulomb friction F_f sign(zdot) is regularised as F_f tanh(zdot/v_reg):
 at |zdot| = 2 v_reg it reaches 96 % of F_f; results converge as v_reg → 0
 (tests/model/test_convergence.py halves v_reg and compares F_m and σ).

@@ -67,8 +67,9 @@ class RigSuspension:
     a hundredth of the rig's peak velocities, so the tanh law follows Coulomb friction that
     other tools may model exactly), ``end_stop_smoothing_m = 2e-5`` (assumed: the rig's
     definition has a sharp kink at S; rounded over ±0.02 mm the force differs from it by at
-    most (K_B − K)·e/4 ≈ 0.03 N, while the pantograph's ±0.2 mm of notes/domain.md would
-    differ by 0.33 N — the one-DOF rig's Newton iteration converges on the sharper kink),
+    most (K_B − K)·e/4 ≈ 0.03 N, while the pantograph's ±0.2 mm
+    (data/model_assumptions.md) would differ by 0.33 N — the one-DOF rig's Newton iteration
+    converges on the sharper kink),
     ``top_stop_stiffness_N_per_m = 1e7`` (assumed: "stiff" — 10⁴ × K of seed Table 1, a
     penetration of ≈ 0.1 mm at 0.5 m/s with 0.8 kg, so the stop acts as rigid and elastic).
     """

@@ -1,10 +1,11 @@
 """Run one pantograph–catenary simulation and compute the seed's contact-force statistics.
 
-Project solver settings (notes/exudyn.md, measured): generalized-α, constant step
-``run.time_step_s`` (1e-3 s), Rxyz rotation nodes, Newton relative tolerance 1e-5, the fast
-Exudyn module (``sys.exudynFast = True``, :mod:`panto_doe.model.exudyn_loader`), no
-solution file, sensors stored internally. The system is ``SC.Reset()`` after each run
-(memory leak with symbolic user functions otherwise).
+Project solver settings (steps checked by tests/model/test_convergence.py): generalized-α,
+constant step ``run.time_step_s`` (1e-3 s), Rxyz rotation nodes, Newton relative tolerance
+1e-5, the fast Exudyn module (``sys.exudynFast = True``,
+:mod:`panto_doe.model.exudyn_loader`), no solution file, sensors stored internally. The
+system is ``SC.Reset()`` after each run (memory leak with symbolic user functions
+otherwise, tests/model/test_memory.py).
 
 Statistics (seed, eq. 1 and Table 3): over the evaluation window (head centre in spans
 ``run.eval_spans``), for the front strip, the rear strip and their sum: mean F_m, standard

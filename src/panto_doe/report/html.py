@@ -26,10 +26,7 @@ from panto_doe.report import figures
 from panto_doe.report.criteria import criteria_table
 from panto_doe.report.reference import (
     REFERENCE_NAME,
-    compare_effects,
-    compare_runs,
-    printed_differs,
-    run_agreement,
+    TABLE3_RESPONSE,
     typo_note,
 )
 from panto_doe.results_folder import (
@@ -241,29 +238,15 @@ def _num(value: object, unit: str | None = None, digits: int = 3) -> str:
     return f"{value:.{digits}g}" + (f" {unit}" if unit else "")
 
 
-def table3_agreement(out_dir: Path, runs: pd.DataFrame) -> dict[str, Any]:
-    """Write ``table3_runs.csv`` and ``table3_agreement.json`` (r, ρ, RMSE of the 16 runs
-    against the seed's values) and return the agreement."""
-    table = compare_runs(runs)
-    agreement = run_agreement(table)
-    atomic_write_text(out_dir / TABLE3_RUNS_FILE, table.to_csv(index=False))
-    atomic_write_text(
-        out_dir / TABLE3_AGREEMENT_FILE,
-        json.dumps(
-            {k: (v if v == v else None) for k, v in agreement.items()}, indent=2, allow_nan=False
-        )
-        + "\n",
-    )
-    return {"table": table, **agreement}
-
-
-def _reference(effects: pd.DataFrame, out_dir: Path, runs: pd.DataFrame | None) -> str:
-    comparison = compare_effects(effects)
-    comparison["printed_differs"] = printed_differs(comparison)
+def _reference(out_dir: Path) -> str:
+    """The seed's Table 3 beside the study, from the files the analysis wrote
+    (:mod:`panto_doe.study.table3`)."""
+    comparison = _read_csv(out_dir / TABLE3_COMPARISON_FILE)
+    if comparison is None:
+        return ""
     same = int(comparison["same_sign"].fillna(False).sum())
     figure_dir = out_dir / FIGURES_DIR
     figures.save_figure(figures.reference_effects_figure(comparison), figure_dir, "table3")
-    atomic_write_text(out_dir / TABLE3_COMPARISON_FILE, comparison.to_csv(index=False))
     parts = [
         "<h3>Beside the seed's Table 3</h3>",
         f"<p>{html.escape(typo_note(comparison))}</p>",
@@ -271,16 +254,17 @@ def _reference(effects: pd.DataFrame, out_dir: Path, runs: pd.DataFrame | None) 
         "unreplicated run per cell, Lenth's margin of error on the seed's own effects is about "
         "11.6 N, so even C and F sit near it.</p>",
     ]
-    if runs is not None and {"std_order", "sum_std_N"} <= set(runs.columns):
-        agreement = table3_agreement(out_dir, runs)
+    runs = _read_csv(out_dir / TABLE3_RUNS_FILE)
+    agreement = _read_json(out_dir / TABLE3_AGREEMENT_FILE)
+    if runs is not None and agreement is not None:
         figures.save_figure(
-            figures.reference_runs_figure(agreement["table"], agreement), figure_dir, "table3_runs"
+            figures.reference_runs_figure(runs, agreement), figure_dir, "table3_runs"
         )
         parts.append(
             f"<p>Per run ({agreement['n_runs']} of 16): Pearson r = "
             f"{_num(agreement['pearson_r'])}, Spearman ρ = {_num(agreement['spearman_rho'])}, "
             f"RMSE = {_num(agreement['rmse_N'], 'N')}; mean {_num(agreement['mean_model_N'], 'N')}"
-            f" (seed {_num(agreement['mean_seed_N'], 'N')}). Written to table3_runs.csv and "
+            f" (seed {_num(agreement['mean_seed_N'], 'N')}). Written to {TABLE3_RUNS_FILE} and "
             f"{TABLE3_AGREEMENT_FILE}.</p>"
             + _image(figure_dir / "table3_runs.png", "Per run: seed Table 3 against this study")
         )
@@ -417,9 +401,7 @@ def _canonical_section(folder: Path) -> str:
     return text
 
 
-def _analysis(
-    folder: Path, response: str, reference: bool, out_dir: Path, runs: pd.DataFrame | None = None
-) -> str:
+def _analysis(folder: Path, response: str, reference: bool, out_dir: Path) -> str:
     parts = [f"<h2>Analysis of {html.escape(response)}</h2>"]
     summary = _read_json(folder / "summary.json")
     unit = (summary or {}).get("response_unit")
@@ -431,7 +413,7 @@ def _analysis(
             text = f"<details><summary>effects.csv ({len(effects)} rows)</summary>{text}</details>"
         parts.append("<h3>Effects</h3>" + text)
         if reference:
-            parts.append(_reference(effects, out_dir, runs))
+            parts.append(_reference(out_dir))
     values = _read_json(folder / "lenth.json")
     if values is not None:
         parts.append(_lenth_text(values, unit))
@@ -535,8 +517,9 @@ def key_results(out_dir: Path) -> list[str]:
             if flagged:
                 text += f"; pooled but not noise: {', '.join(flagged)}"
         items.append(text + ".")
-        if study.get("reference") == REFERENCE_NAME and response == "sum_std_N":
-            comparison = compare_effects(effects)
+        comparison = _read_csv(out_dir / TABLE3_COMPARISON_FILE)
+        reference = study.get("reference") == REFERENCE_NAME and response == TABLE3_RESPONSE
+        if reference and comparison is not None:
             same = comparison["same_sign"].fillna(False)
             mains = comparison["term"][same & (comparison["term"].str.len() == 1)]
             agreement = _read_json(out_dir / TABLE3_AGREEMENT_FILE)
@@ -650,8 +633,8 @@ def build_report(out_dir: Path) -> Path:
         responses = list(study["responses"])
         for response in responses:
             folder = analysis_dir(out_dir, response, responses)
-            reference = study.get("reference") == REFERENCE_NAME and response == "sum_std_N"
-            sections.append(_analysis(folder, response, reference, out_dir, runs))
+            reference = study.get("reference") == REFERENCE_NAME and response == TABLE3_RESPONSE
+            sections.append(_analysis(folder, response, reference, out_dir))
         # after the analyses: the key results read the Table 3 agreement they write
         sections.insert(3, "<h2>Key results</h2>" + _key_results(out_dir))
     return write_page(out_dir, f"{study['name']} — panto_doe report", sections)

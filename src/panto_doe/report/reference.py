@@ -18,6 +18,8 @@ import numpy as np
 import pandas as pd
 
 REFERENCE_NAME = "larsson_drugge_table3"
+#: The response of Table 3: σ_front + σ_rear.
+TABLE3_RESPONSE = "sum_std_N"
 FACTORS = ("C", "K", "F", "S")
 #: Table 3, right column, runs 1–16 (standard order: C fastest, then K, F, S) [N].
 TABLE3_VALUES_N = (28, 17, 28, 16, 16, 14, 14, 13, 33, 17, 55, 22, 17, 15, 22, 17)
@@ -127,7 +129,7 @@ def typo_note(comparison: pd.DataFrame) -> str:
     )
 
 
-def compare_runs(runs: pd.DataFrame, response: str = "sum_std_N") -> pd.DataFrame:
+def compare_runs(runs: pd.DataFrame, response: str = TABLE3_RESPONSE) -> pd.DataFrame:
     """The study's 16 runs beside the seed's Table 3 values, matched by standard order.
 
     Parameters

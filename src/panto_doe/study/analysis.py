@@ -1,9 +1,11 @@
-"""The analysis stage of a study: ``runs.csv`` → effects, ANOVA, response surfaces, sensitivity.
+"""The analysis stage of a study: the run table → effects, ANOVA, response surfaces,
+sensitivity.
 
-Two-level designs go through :func:`panto_doe.doe.analysis.analyze_table` (effects, Lenth,
-ANOVA with the study's pooling rule, plots). Response surfaces (CCD, Box–Behnken, LHS) and
-LHS sensitivity indices are fitted with :mod:`panto_doe.doe.analysis` and written here as
-``response_surface_*.csv``, ``response_surface.json``, contour plots and ``sensitivity.csv``.
+Two-level designs go through :func:`panto_doe.doe.analysis.analyze_factorial` on the coded
+design (effects, Lenth, ANOVA with the study's pooling rule, plots). Response surfaces (CCD,
+Box–Behnken, LHS) and LHS sensitivity indices are fitted with :mod:`panto_doe.doe.analysis`
+and written here as ``response_surface_*.csv``, ``response_surface.json``, contour plots and
+``sensitivity.csv``.
 """
 
 from __future__ import annotations
@@ -18,9 +20,10 @@ from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
 from panto_doe.results_folder import ANALYSIS_ERRORS_FILE, RUNS_FILE, analysis_dir
-from panto_doe.study.binding import to_factor
+from panto_doe.study.binding import DesignTable, to_factor
 from panto_doe.study.checks import levels_per_factor
 from panto_doe.study.loading import LoadedStudy
+from panto_doe.study.table3 import compares_with_table3, write_table3
 
 
 def analyses_of(loaded: LoadedStudy) -> list[str]:
@@ -44,22 +47,44 @@ def factor_units(loaded: LoadedStudy) -> dict[str, str]:
     return {f.name: f.unit for f in loaded.study.factors if f.unit}
 
 
-def _factorial(loaded: LoadedStudy, table: Path, response: str, folder: Path) -> None:
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
-    from panto_doe.doe.analysis import analyze_table
+def _natural_levels(table: DesignTable, names: list[str]) -> dict[str, tuple[float, float]]:
+    """The natural values the design gave to −1 and +1 of each factor."""
+    levels = {}
+    for name in names:
+        coded, natural = table.coded[name].to_numpy(), table.natural[name].to_numpy()
+        levels[name] = (float(natural[coded == -1.0][0]), float(natural[coded == 1.0][0]))
+    return levels
 
+
+def _factorial(
+    loaded: LoadedStudy,
+    runs: pd.DataFrame,
+    table: DesignTable,
+    response: str,
+    folder: Path,
+    source: str,
+) -> pd.DataFrame:
+    """Effects, Lenth and ANOVA of ``response`` on the coded design; the effects table."""
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
+    from panto_doe.doe.analysis import analyze_factorial, write_analysis
+
+    names = [f.name for f in loaded.study.factors]
+    coded = table.coded[["run_id", "std_order", *names]]  # type: ignore[index]  # factorial
+    data = coded.merge(runs[["run_id", response]], on="run_id", how="left")
     pooling = loaded.study.analysis.pooling
-    analyze_table(
-        table,
-        [f.name for f in loaded.study.factors],
+    result = analyze_factorial(
+        data,
+        names,
         response,
-        folder,
         pooling=pooling.rule,
         pool_order=pooling.order,
-        coded=False,
-        units=factor_units(loaded),
-        response_unit=response_unit(response),
+        natural_levels=_natural_levels(table, names),
+        source=source,
     )
+    write_analysis(
+        result, folder, units=factor_units(loaded), response_unit=response_unit(response)
+    )
+    return result.effects_table()
 
 
 def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
@@ -116,25 +141,35 @@ def _sensitivity(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder:
     atomic_write_text(folder / "sensitivity.csv", table.to_csv(index=False))
 
 
-def analyse(loaded: LoadedStudy, out_dir: Path, *, runs_failed: bool = False) -> list[str]:
-    """Analyse ``out_dir/runs.csv`` for every response of the study.
+def analyse(
+    loaded: LoadedStudy,
+    out_dir: Path,
+    runs: pd.DataFrame,
+    table: DesignTable,
+    *,
+    runs_failed: bool = False,
+) -> list[str]:
+    """Analyse the run table ``runs`` (as written to ``out_dir/runs.csv``) of the design
+    ``table`` for every response of the study; two-level analyses use the coded design.
 
     When runs failed, an analysis that the lost runs make impossible is not an input error:
     its message is returned and written to ``analysis_errors.txt`` (shown in the report).
     Otherwise an analysis that does not fit the study raises InputError at its
-    ``analysis`` block.
+    ``analysis`` block. A study reproducing the seed's Table 3 gets its comparison files
+    (:mod:`panto_doe.study.table3`).
     """
     problems: list[str] = []
     models = analyses_of(loaded)
     study = loaded.study
-    table = out_dir / RUNS_FILE
-    runs = pd.read_csv(table) if models else pd.DataFrame()
+    source = str(out_dir / RUNS_FILE)
     responses = list(study.responses)
     for response in responses if models else []:
         folder = analysis_dir(out_dir, response, responses)
         try:
             if "effects" in models or "anova" in models:
-                _factorial(loaded, table, response, folder)
+                effects = _factorial(loaded, runs, table, response, folder, source)
+                if compares_with_table3(study.reference, response):
+                    write_table3(out_dir, effects, runs)
             if "response_surface" in models:
                 _response_surface(loaded, runs, response, folder)
             if "sensitivity" in models:
@@ -146,8 +181,7 @@ def analyse(loaded: LoadedStudy, out_dir: Path, *, runs_failed: bool = False) ->
             # the runs are done and cached: name the study option to change, then rerun
             raise loaded.error(
                 ("analysis",),
-                f"the analysis of {response} failed ({error}); the runs are kept in "
-                f"{out_dir / RUNS_FILE}",
+                f"the analysis of {response} failed ({error}); the runs are kept in {source}",
                 allowed="analysis models and pooling that fit the design",
             ) from None
     errors_file = out_dir / ANALYSIS_ERRORS_FILE

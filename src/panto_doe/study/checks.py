@@ -12,6 +12,7 @@ from typing import Any
 
 from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError, nearest
+from panto_doe.report.reference import FACTORS, REFERENCE_NAME, TABLE3_RESPONSE
 from panto_doe.study.schema import DistributionSpec, Study
 from panto_doe.study.validation import combine, field_path
 from panto_doe.yamlsource import Path_t, YamlSource
@@ -364,21 +365,21 @@ def _check_execution(study: Study, problems: _Problems) -> None:
 
 
 def _check_reference(study: Study, problems: _Problems) -> None:
-    if study.reference != "larsson_drugge_table3":
+    if study.reference != REFERENCE_NAME:
         return
     names = [f.name for f in study.factors]
-    if sorted(names) != ["C", "F", "K", "S"] or study.design.type != "full_factorial_2level":
+    if sorted(names) != sorted(FACTORS) or study.design.type != "full_factorial_2level":
         problems.add(
             ("reference",),
-            "larsson_drugge_table3 is a 2^4 full factorial in factors C, K, F, S",
-            "design full_factorial_2level with factors C, K, F, S",
+            f"{REFERENCE_NAME} is a 2^4 full factorial in factors {', '.join(FACTORS)}",
+            f"design full_factorial_2level with factors {', '.join(FACTORS)}",
             study.reference,
         )
-    if "sum_std_N" not in study.responses:
+    if TABLE3_RESPONSE not in study.responses:
         problems.add(
             ("responses",),
-            "larsson_drugge_table3's response is sum_std_N",
-            "responses including sum_std_N",
+            f"{REFERENCE_NAME}'s response is {TABLE3_RESPONSE}",
+            f"responses including {TABLE3_RESPONSE}",
         )
 
 

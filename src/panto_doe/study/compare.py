@@ -25,6 +25,7 @@ from panto_doe.io import atomic_write_text
 from panto_doe.report.reference import (
     FACTORS,
     TABLE3_PRINTED_EFFECTS_N,
+    TABLE3_RESPONSE,
     TABLE3_VALUES_N,
     compare_runs,
     effects_from_values,
@@ -33,7 +34,6 @@ from panto_doe.report.reference import (
 )
 from panto_doe.results_folder import RUNS_FILE
 
-RESPONSE = "sum_std_N"
 LOW_ORDER = 2  # the summary's signs: main effects and two-factor interactions
 
 
@@ -65,7 +65,7 @@ def _study(folder: Path) -> tuple[pd.DataFrame, dict[str, float], dict]:
 
 
 def _summary(runs: pd.DataFrame, effects: dict[str, float], lenth: dict) -> dict:
-    agreement = run_agreement(compare_runs(runs, RESPONSE))
+    agreement = run_agreement(compare_runs(runs, TABLE3_RESPONSE))
     seed_effects = effects_from_values()
     low = [t for t in seed_effects if t.count(":") < LOW_ORDER]
     held = [t for t in low if np.sign(effects[t]) == np.sign(seed_effects[t])]
@@ -104,7 +104,7 @@ def compare_table3(folders: dict[str, Path], out: Path) -> dict[str, dict]:
     )
     summary = {}
     for label, (study_runs, by_term, lenth) in studies.items():
-        runs[f"{label}_N"] = study_runs[RESPONSE].to_numpy(float)
+        runs[f"{label}_N"] = study_runs[TABLE3_RESPONSE].to_numpy(float)
         effects[f"{label}_N"] = [by_term[t] for t in seed_effects]
         effects[f"{label}_same_sign"] = np.sign(effects[f"{label}_N"]) == np.sign(
             effects["seed_from_values_N"]

@@ -14,6 +14,7 @@ itself, of the other responses in ``analysis/<response>/``), ``figures/`` and
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import sys
 from collections.abc import Callable, Iterator
@@ -172,20 +173,22 @@ def _write_design(loaded: LoadedStudy, table: DesignTable, out_dir: Path) -> Non
         write_table(out_dir / DESIGN_CODED_FILE, table.coded)
 
 
-def cache_salt(loaded: LoadedStudy) -> str:
-    """Salt of the run cache: the model's source code and the parameter set's values.
+def cache_salt(parameters: Any) -> str:
+    """Salt of the run cache: the package version, the model's source code and the values
+    of the parameter set the runs are evaluated with.
 
-    The runner keys each run by a hash of its inputs; the inputs name the parameter set but
-    do not hold its values, so the values (and the model code that turns them into forces)
-    go into the salt: editing either invalidates the cached runs.
+    The runner keys each run by a hash of its inputs (set name, overrides, run conditions)
+    and this salt. The inputs name the parameter set but do not hold its values, so their
+    hash is here; the model code stays in the key too, since a result is a function of the
+    code as much as of the values: a changed force law in a checkout (same version) must not
+    return the old runs.
     """
     digest = hashlib.sha256(panto_doe.__version__.encode())
     model_dir = Path(panto_doe.__file__).parent / "model"
     for source in sorted(model_dir.rglob("*.py")):
         digest.update(source.relative_to(model_dir).as_posix().encode())
         digest.update(source.read_bytes())
-    values = load_parameters(loaded.parameter_set).to_dict()
-    digest.update(repr(sorted(values.items())).encode())
+    digest.update(repr(sorted(parameters.to_dict().items())).encode())
     return digest.hexdigest()
 
 
@@ -204,11 +207,13 @@ def run_table(table: DesignTable, batch: pd.DataFrame) -> pd.DataFrame:
     return merged.sort_values("std_order").reset_index(drop=True)
 
 
-def _evaluate() -> Callable[[dict[str, Any]], dict[str, float]]:
+def _evaluate(parameters: Any) -> Callable[[dict[str, Any]], dict[str, float]]:
+    """The runner's function: the model's evaluation bound to the study's parameter set,
+    loaded once here instead of once per run."""
     # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
-    from panto_doe.model import evaluate
+    from panto_doe.model.evaluate import evaluate_with
 
-    return evaluate
+    return functools.partial(evaluate_with, parameters)
 
 
 def execute(
@@ -234,7 +239,8 @@ def execute(
     execution = loaded.study.execution
     inputs = run_inputs(loaded, table)
     order = table.natural["run_order"].argsort().tolist()
-    salt = cache_salt(loaded)
+    parameters = load_parameters(loaded.parameter_set)
+    salt = cache_salt(parameters)
     cache = ResultCache(out_dir / CACHE_DIR)
     failed_cached = [
         str(table.run_ids[i])
@@ -244,7 +250,7 @@ def execute(
         and hit.status != "ok"
     ]
     batch = run_batch(
-        _evaluate(),
+        _evaluate(parameters),
         [inputs[i] for i in order],
         run_ids=[table.run_ids[i] for i in order],
         backend=backend or execution.backend,
@@ -310,7 +316,7 @@ def run(
         )
         failed = [str(run_id) for run_id in runs.loc[runs["status"] != "ok", "run_id"]]
         keep_timeseries(loaded, table, runs, out_dir)
-        analyse(loaded, out_dir, runs_failed=bool(failed))
+        analyse(loaded, out_dir, runs, table, runs_failed=bool(failed))
         report_path = build_report(out_dir)
     return RunSummary(out_dir, len(runs), failed, report_path, failed_cached)
 

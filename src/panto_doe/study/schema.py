@@ -20,6 +20,7 @@ from typing import Annotated, Any, Literal
 from pydantic import Field
 
 from panto_doe.doe.designs.registry import ANALYSES, DESIGN_TYPES
+from panto_doe.report.reference import REFERENCE_NAME
 from panto_doe.schema_base import NAME_PATTERN, StrictModel
 
 STUDY_NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.-]*$"
@@ -30,7 +31,7 @@ SCHEDULER_PATTERN = r"^(tcp|tls|ws|wss|inproc|ucx)://[^\s/]+(:[0-9]{1,5})?/?$"
 #: The ``design.type`` names (:data:`panto_doe.doe.designs.registry.DESIGN_TYPES`).
 DesignType = Literal[tuple(DESIGN_TYPES)]  # type: ignore[valid-type]
 AnalysisModel = Literal[ANALYSES]  # type: ignore[valid-type]
-ReferenceName = Literal["larsson_drugge_table3"]
+ReferenceName = Literal[REFERENCE_NAME]  # type: ignore[valid-type]
 
 
 class ModelSpec(StrictModel):

@@ -111,6 +111,7 @@ def code_two_level(
     *,
     coded: bool | None = None,
     source: str | None = None,
+    natural_levels: Mapping[str, tuple[float, float]] | None = None,
 ) -> tuple[pd.DataFrame, dict[str, dict[str, float | bool]]]:
     """Return a copy of ``data`` with the factor columns coded −1/0/+1, and the coding used.
 
@@ -119,7 +120,14 @@ def code_two_level(
     coded
         True: the columns are already coded; False: natural units (two levels mapped to
         ±1); None: decide per factor (values within {−1, 0, 1} count as coded).
+    natural_levels
+        The natural values of −1 and +1 per factor, when the columns come coded from the
+        design that knows them (implies ``coded=True``). The coding of a factor is
+        ``{"coded_input", "low", "high"}``, ``coded_input`` true when its natural levels
+        are unknown.
     """
+    if natural_levels is not None:
+        coded = True
     if not factors:
         raise InputError("no factors given", file=source, field="factors", value=[])
     out = data.copy()
@@ -146,6 +154,10 @@ def code_two_level(
                 value=levels[:5],
                 allowed="-1, +1 (0 for centre points)",
             )
+        if is_coded and natural_levels is not None:
+            low, high = natural_levels[name]
+            coding[name] = {"coded_input": False, "low": low, "high": high}
+            continue
         if is_coded and coded is not False:
             coding[name] = {"coded_input": True, "low": -1.0, "high": 1.0}
             continue
@@ -210,15 +222,19 @@ def analyze_factorial(
     coded: bool | None = None,
     expected_ids: Sequence[object] | None = None,
     source: str | None = None,
+    natural_levels: Mapping[str, tuple[float, float]] | None = None,
 ) -> FactorialAnalysis:
     """Effects, Lenth's PSE/ME/SME and ANOVA of a two-level design given as a DataFrame.
 
-    Parameters are those of :func:`analyze_table` (``data`` instead of a file) and of
-    :func:`~panto_doe.doe.analysis.anova.factorial_anova`.
+    Parameters are those of :func:`analyze_table` (``data`` instead of a file), of
+    :func:`~panto_doe.doe.analysis.anova.factorial_anova` and ``natural_levels`` of
+    :func:`code_two_level`.
     """
     factors = list(factors)
     _check_names(factors, response, source)
-    coded_data, coding = code_two_level(data, factors, coded=coded, source=source)
+    coded_data, coding = code_two_level(
+        data, factors, coded=coded, source=source, natural_levels=natural_levels
+    )
     y = _numeric_column(coded_data, response, source)
     coded_data[response] = y
     n_used = int(np.isfinite(y).sum())

@@ -25,7 +25,7 @@ b = mass_variation, A = zigzag_amplitude_m. Stiffness highest at the poles plus 
 References
 ----------
 Seed (Figs. 5–6 show K_c(x) and Y(x) of ST15/15 without numbers); Park, Han & Jang (2003)
-and López-García et al. (2007) for the harmonic stiffness form; notes/domain.md.
+and López-García et al. (2007) for the harmonic stiffness form.
 
 Component (``catenary.model: lumped``, :data:`KIND`): :class:`LumpedCatenary` is the parameter
 block; :func:`add` gives every contact point its own mass on its own spring (the seed's
