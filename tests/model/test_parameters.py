@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import pickle
 from pathlib import Path
 
@@ -15,7 +16,9 @@ from panto_doe.model import (
     load_parameter_set,
     load_table2_ranges,
 )
+from panto_doe.model.pantograph import HeadSuspension
 from panto_doe.model.parameters import PARAMETER_SET_DIR, VALID_PATHS, table2_range
+from panto_doe.model.rig import OPTIONAL_SUSPENSION_FIELDS, SUSPENSION_FIELDS
 
 REQUIRED_HEAD_SUSPENSION = (
     "preload_N",
@@ -69,6 +72,12 @@ def test_table2_ranges():
         "F": ("head_suspension.friction_N", 0.1, 1.0),
         "S": ("head_suspension.end_stop_distance_m", 0.03, 0.04),
     }
+
+
+def test_rig_suspension_has_the_head_suspension_fields():
+    rig = {*SUSPENSION_FIELDS, *OPTIONAL_SUSPENSION_FIELDS}
+    assert rig == {f.name for f in dataclasses.fields(HeadSuspension)}
+    assert SUSPENSION_FIELDS[:2] == ("preload_N", "stiffness_N_per_m")
 
 
 def test_table2_range_by_path():

@@ -38,23 +38,6 @@ import numpy as np
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.forces import PYTHON_MATH, suspension_force
 
-#: Fields of the experiment file's ``suspension:`` block (same names as ``head_suspension.*``).
-SUSPENSION_FIELDS: tuple[str, ...] = (
-    "preload_N",
-    "stiffness_N_per_m",
-    "end_stop_distance_m",
-    "end_stop_stiffness_N_per_m",
-    "viscous_damping_Ns_per_m",
-    "friction_N",
-)
-#: Optional law options of the rig (0 = off for the last two).
-OPTIONAL_SUSPENSION_FIELDS: tuple[str, ...] = (
-    "friction_regularisation_velocity_m_per_s",
-    "end_stop_smoothing_m",
-    "top_stop_stiffness_N_per_m",
-    "progressive_stiffness_N_per_m3",
-    "quadratic_damping_Ns2_per_m2",
-)
 RIG_FIELDS: tuple[str, ...] = ("mass_kg", "static_load_N", "initial_compression_m")
 
 
@@ -102,6 +85,17 @@ class RigSuspension:
         if self.end_stop_stiffness_N_per_m == 0.0:
             return dataclasses.replace(self, end_stop_stiffness_N_per_m=self.stiffness_N_per_m)
         return self
+
+
+#: Fields of the experiment file's ``suspension:`` block: those of :class:`RigSuspension`
+#: without a default (the same names as ``head_suspension.*``,
+#: tests/model/test_parameters.py), and the optional law options (0 = off for the last two).
+SUSPENSION_FIELDS: tuple[str, ...] = tuple(
+    f.name for f in dataclasses.fields(RigSuspension) if f.default is dataclasses.MISSING
+)
+OPTIONAL_SUSPENSION_FIELDS: tuple[str, ...] = tuple(
+    f.name for f in dataclasses.fields(RigSuspension) if f.default is not dataclasses.MISSING
+)
 
 
 @dataclass(frozen=True)
