@@ -10,11 +10,9 @@ from __future__ import annotations
 import io
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from panto_doe.io import atomic_write_bytes
 from panto_doe.model.assembly import build_model
@@ -23,6 +21,14 @@ from panto_doe.model.catenary import lumped as cat
 from panto_doe.model.forces import NUMPY_MATH
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
+
+
+def _figure(figsize: tuple[float, float]) -> Figure:
+    """A figure on its own Agg canvas: no pyplot, no global backend switch at import."""
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
+
 
 BODY_COLOURS = {
     "lower_arm": "tab:blue",
@@ -46,7 +52,7 @@ def model_figure(
         drawing = model.drawing
     finally:
         model.reset()
-    fig = plt.figure(figsize=(9, 7))
+    fig = _figure((9, 7))
     ax = fig.add_subplot(projection="3d")
     for name, body in drawing["bodies"].items():
         p0, p1 = body["extent"]
@@ -100,7 +106,6 @@ def model_figure(
     ax.legend(loc="upper left", fontsize=7)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=120, bbox_inches="tight")
-    plt.close(fig)
     return atomic_write_bytes(path, buffer.getvalue())
 
 
@@ -111,7 +116,8 @@ def line_figure(parameters: Parameters, n_spans: int = 2, path: str | Path = "li
     cp, x = parameters.catenary, design.mesh.x_m
     q = design.q_m.reshape(-1, 4)
     contact, messenger = 1e3 * q[:, fe.CW_W], 1e3 * (q[:, fe.MW_W] + cp.encumbrance_m)
-    fig, ax = plt.subplots(figsize=(9, 3.6))
+    fig = _figure((9, 3.6))
+    ax = fig.subplots()
     ax.plot(x, messenger, color="tab:blue", lw=1.2, label="messenger wire")
     ax.plot(x, contact, color="goldenrod", lw=1.5, label="contact wire")
     for i, node in enumerate(design.dropper_nodes):
@@ -132,5 +138,4 @@ def line_figure(parameters: Parameters, n_spans: int = 2, path: str | Path = "li
     ax.legend(loc="center right", fontsize=7)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=120, bbox_inches="tight")
-    plt.close(fig)
     return atomic_write_bytes(path, buffer.getvalue())
