@@ -70,7 +70,8 @@ def _factorial(
 
     names = [f.name for f in loaded.study.factors]
     coded = table.coded[["run_id", "std_order", *names]]  # type: ignore[index]  # factorial
-    data = coded.merge(runs[["run_id", response]], on="run_id", how="left")
+    answered = ["run_id", *(c for c in (response,) if c in runs.columns)]  # none: all failed
+    data = coded.merge(runs[answered], on="run_id", how="left")
     pooling = loaded.study.analysis.pooling
     result = analyze_factorial(
         data,
