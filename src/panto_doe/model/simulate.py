@@ -1,10 +1,11 @@
 """Run one pantograph–catenary simulation and compute the seed's contact-force statistics.
 
-Project solver settings (notes/exudyn.md, measured): generalized-α, constant step
-``run.time_step_s`` (1e-3 s), Rxyz rotation nodes, Newton relative tolerance 1e-5, the fast
-Exudyn module (``sys.exudynFast = True``, :mod:`panto_doe.model.exudyn_loader`), no
-solution file, sensors stored internally. The system is ``SC.Reset()`` after each run
-(memory leak with symbolic user functions otherwise).
+Project solver settings (steps checked by tests/model/test_convergence.py): generalized-α,
+constant step ``run.time_step_s`` (1e-3 s), Rxyz rotation nodes, Newton relative tolerance
+1e-5, the fast Exudyn module (``sys.exudynFast = True``,
+:mod:`panto_doe.model.exudyn_loader`), no solution file, sensors stored internally. The
+system is ``SC.Reset()`` after each run (memory leak with symbolic user functions
+otherwise, tests/model/test_memory.py).
 
 Statistics (seed, eq. 1 and Table 3): over the evaluation window (head centre in spans
 ``run.eval_spans``), for the front strip, the rear strip and their sum: mean F_m, standard
@@ -25,10 +26,9 @@ from panto_doe.model.assembly import BuiltModel, build_model
 from panto_doe.model.catenary import CATENARY_KINDS
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.filters import lowpass
+from panto_doe.model.metrics import SUM_STD, SUPPORT_UPLIFT
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
-
-STATISTICS = ("mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N", "loss_share")
 
 
 class SimulationError(RuntimeError):
@@ -158,10 +158,10 @@ def compute_metrics(
         if lowpass_hz > 0:
             force = lowpass(time_s, force, lowpass_hz)
         metrics[key] = contact_statistics(force[window])
-    metrics["sum_std_N"] = float(sum(metrics[n]["std_N"] for n in names))
+    metrics[SUM_STD] = float(sum(metrics[n]["std_N"] for n in names))
     uplift = _support_uplift_mm(timeseries, span_length_m, eval_spans)
     if uplift is not None:
-        metrics["uplift_at_support_max_mm"] = uplift
+        metrics[SUPPORT_UPLIFT] = uplift
     return metrics
 
 

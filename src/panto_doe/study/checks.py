@@ -7,48 +7,19 @@ and what is allowed; all problems of a file are reported together.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Collection
 from typing import Any
 
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError, nearest
-from panto_doe.study.schema import CasesOptions, DistributionSpec, FractionalOptions, Study
+from panto_doe.report.reference import FACTORS, REFERENCE_NAME, TABLE3_RESPONSE
+from panto_doe.study.schema import DistributionSpec, Study
 from panto_doe.study.validation import combine, field_path
-from panto_doe.study.yamlsource import Path_t, YamlSource
+from panto_doe.yamlsource import Path_t, YamlSource
 
 #: Run-condition fields a factor may vary (``path: run.speed_kmh``).
 RUN_FACTOR_PATHS = ("run.speed_kmh",)
 
-#: Designs whose factors take two levels (low/high).
-TWO_LEVEL_DESIGNS = ("full_factorial_2level", "fractional_factorial", "plackett_burman")
-#: Designs over continuous ranges (low/high bounds).
-RANGE_DESIGNS = ("lhs", "ccd", "box_behnken")
-#: Designs that may be crossed with several speeds.
-SWEEP_DESIGNS = ("speed_sweep", "cases")
-#: Least number of factors per design type.
-MIN_FACTORS = {
-    "full_factorial_2level": 1,
-    "full_factorial": 1,
-    "fractional_factorial": 3,
-    "plackett_burman": 2,
-    "lhs": 1,
-    "ccd": 2,
-    "box_behnken": 3,
-    "cases": 1,
-    "speed_sweep": 0,
-}
-#: Analyses that fit each design type, the first ones being the defaults.
-ANALYSES_FOR = {
-    "full_factorial_2level": ("effects", "anova"),
-    "fractional_factorial": ("effects", "anova"),
-    "plackett_burman": ("effects", "anova"),
-    "full_factorial": ("effects", "anova", "response_surface"),
-    "ccd": ("response_surface",),
-    "box_behnken": ("response_surface",),
-    "lhs": ("sensitivity", "response_surface"),
-    "cases": (),
-    "speed_sweep": (),
-}
 #: Largest number of runs a study may ask for (design points × speeds).
 MAX_RUNS = 20_000
 
@@ -148,8 +119,20 @@ def _check_run(study: Study, speed_factor: bool, problems: _Problems) -> None:
 
 
 def _check_run_rules(study: Study, problems: _Problems) -> None:
-    """Spans, window and time step by the model's own rules (:mod:`panto_doe.model.run`)."""
+    """Spans, window, time step and pantograph count by the model's own rules
+    (:mod:`panto_doe.model.run`, :data:`panto_doe.model.metrics.MAX_PANTOGRAPHS`)."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.metrics import MAX_PANTOGRAPHS
     from panto_doe.model.run import check_spans, check_time_step
+
+    trailing = study.run.trailing_pantographs_m
+    if len(trailing) >= MAX_PANTOGRAPHS:
+        problems.add(
+            ("run", "trailing_pantographs_m"),
+            f"{len(trailing)} trailing pantographs",
+            f"at most {MAX_PANTOGRAPHS - 1} behind the leading one",
+            trailing,
+        )
 
     try:
         check_spans(*resolved_spans(study))
@@ -166,6 +149,7 @@ def resolved_spans(study: Study) -> tuple[int, list[int] | None]:
     """``(n_spans, eval_spans)`` of the study, the model's default number of spans when the
     file gives none (the window stays None: :func:`panto_doe.model.run.check_spans` takes
     the two middle spans)."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.run import DEFAULT_N_SPANS
 
     run = study.run
@@ -260,10 +244,10 @@ def _check_factor_levels(study: Study, problems: _Problems) -> None:
                 )
         if factor.levels is not None and len(set(factor.levels)) != len(factor.levels):
             problems.add((*where, "levels"), "a level appears twice", "distinct levels")
-        needs_range = design in (*TWO_LEVEL_DESIGNS, *RANGE_DESIGNS)
-        if needs_range and not has_range:
+        needs = DESIGN_TYPES[design].factor_input
+        if needs == "low_high" and not has_range:
             problems.add(where, f"design {design} needs low and high", "low: ..., high: ...")
-        if design == "full_factorial" and not (has_range or factor.levels):
+        if needs == "levels" and not (has_range or factor.levels):
             problems.add(where, "give levels (or low/high)", "levels: [...] or low/high")
         _check_distribution(study, index, problems)
 
@@ -273,8 +257,9 @@ def _check_distribution(study: Study, index: int, problems: _Problems) -> None:
     spec = factor.distribution
     kind = spec.kind if isinstance(spec, DistributionSpec) else spec
     where: Path_t = ("factors", index, "distribution")
-    if kind != "uniform" and study.design.type != "lhs":
-        problems.add(where, "a distribution applies to lhs designs only", "uniform", kind)
+    if kind != "uniform" and not DESIGN_TYPES[study.design.type].distributions:
+        sampled = ", ".join(n for n, t in DESIGN_TYPES.items() if t.distributions)
+        problems.add(where, f"a distribution applies to {sampled} designs only", "uniform", kind)
     elif kind == "uniform" and isinstance(spec, DistributionSpec):
         if spec.mean is not None or spec.sd is not None:
             problems.add(where, "a uniform distribution takes no mean or sd", "{kind: uniform}")
@@ -286,41 +271,32 @@ def _check_distribution(study: Study, index: int, problems: _Problems) -> None:
 
 def _check_design(study: Study, options: Any, problems: _Problems) -> None:
     design = study.design.type
+    kind = DESIGN_TYPES[design]
     count = len(study.factors)
-    least = MIN_FACTORS[design]
-    if design == "speed_sweep" and count:
+    if kind.min_factors == 0 and count:
         problems.add(
             ("factors",),
-            "a speed_sweep runs the model as it is: no factors (use design type cases)",
+            f"design {design} runs the model as it is: no factors (use design type cases)",
             "no factors",
         )
-    elif count < least:
+    elif count < kind.min_factors:
         problems.add(
             ("factors",),
-            f"design {design} needs at least {least} factor(s), found {count}",
-            f"≥ {least} factors",
+            f"design {design} needs at least {kind.min_factors} factor(s), found {count}",
+            f"≥ {kind.min_factors} factors",
         )
-    if speed_count(study) > 1 and design not in SWEEP_DESIGNS:
+    if speed_count(study) > 1 and not kind.crossed:
+        crossed = ", ".join(n for n, t in DESIGN_TYPES.items() if t.crossed)
         problems.add(
             ("run",),
-            f"several speeds go with designs {', '.join(SWEEP_DESIGNS)}; for {design} give one "
+            f"several speeds go with designs {crossed}; for {design} give one "
             "speed_kmh or make speed a factor (path run.speed_kmh)",
             "one speed",
         )
-    if isinstance(options, FractionalOptions):
-        _check_fractional(options, problems)
+    for where, message, allowed in kind.check(options) if kind.check else ():
+        problems.add(("design", "options", *where), message, allowed)
     if design == "cases":
         _check_cases(study, options, problems)
-
-
-def _check_fractional(options: FractionalOptions, problems: _Problems) -> None:
-    """Generators or a resolution; the generators themselves are read by the design builder."""
-    if (options.generators is None) == (options.resolution is None):
-        problems.add(
-            ("design", "options"),
-            "give generators or resolution (one of them)",
-            "generators: ['E = A*B*C', ...] | resolution: 3..6",
-        )
 
 
 def _check_cases(study: Study, options: Any, problems: _Problems) -> None:
@@ -366,7 +342,7 @@ def _check_responses(study: Study, metric_names: Collection[str], problems: _Pro
 
 
 def _check_analysis(study: Study, problems: _Problems) -> None:
-    fitting = ANALYSES_FOR[study.design.type]
+    fitting = DESIGN_TYPES[study.design.type].analyses
     for index, model in enumerate(study.analysis.models or ()):
         if model not in fitting:
             problems.add(
@@ -389,22 +365,27 @@ def _check_execution(study: Study, problems: _Problems) -> None:
 
 
 def _check_reference(study: Study, problems: _Problems) -> None:
-    if study.reference != "larsson_drugge_table3":
+    if study.reference != REFERENCE_NAME:
         return
     names = [f.name for f in study.factors]
-    if sorted(names) != ["C", "F", "K", "S"] or study.design.type != "full_factorial_2level":
+    if sorted(names) != sorted(FACTORS) or study.design.type != "full_factorial_2level":
         problems.add(
             ("reference",),
-            "larsson_drugge_table3 is a 2^4 full factorial in factors C, K, F, S",
-            "design full_factorial_2level with factors C, K, F, S",
+            f"{REFERENCE_NAME} is a 2^4 full factorial in factors {', '.join(FACTORS)}",
+            f"design full_factorial_2level with factors {', '.join(FACTORS)}",
             study.reference,
         )
-    if "sum_std_N" not in study.responses:
+    if TABLE3_RESPONSE not in study.responses:
         problems.add(
             ("responses",),
-            "larsson_drugge_table3's response is sum_std_N",
-            "responses including sum_std_N",
+            f"{REFERENCE_NAME}'s response is {TABLE3_RESPONSE}",
+            f"responses including {TABLE3_RESPONSE}",
         )
+
+
+def levels_per_factor(study: Study) -> list[int]:
+    """Number of levels of each factor (2 for a low/high factor)."""
+    return [len(f.levels or (0, 1)) for f in study.factors]
 
 
 def design_points(study: Study, options: Any) -> int | None:
@@ -414,49 +395,7 @@ def design_points(study: Study, options: Any) -> int | None:
     then refuses it at once). Matches the builders of :mod:`panto_doe.doe.designs`
     (tests/study/test_design_size.py).
     """
-    from panto_doe.doe.designs.fractional_factorial import minimum_aberration_generators
-
-    k = len(study.factors)
-    kind = study.design.type
-    centre = getattr(options, "center_points", 0)
-    if isinstance(options, CasesOptions):
-        return len(options.cases)
-    if kind == "speed_sweep":
-        return 1
-    if kind == "full_factorial_2level":
-        return (2**k + centre) * options.replicates
-    if kind == "full_factorial":
-        return math.prod(len(f.levels or (0, 1)) for f in study.factors) * options.replicates
-    if kind == "fractional_factorial":
-        if options.generators is not None:
-            p = len(options.generators)
-        elif options.resolution is None:
-            return None  # neither given: _check_fractional says so
-        else:
-            try:
-                p, _ = minimum_aberration_generators(k, options.resolution)
-            except InputError:
-                return None
-        base = 2 ** max(k - p, 0)
-        return base * (2 if options.fold_over else 1) + centre
-    if kind == "plackett_burman":
-        return 4 * (k // 4 + 1) + centre
-    if kind == "lhs":
-        return options.samples
-    if kind == "ccd":
-        return 2**k + 2 * k + centre
-    return _box_behnken_points(k) + centre
-
-
-def _box_behnken_points(k: int) -> int:
-    """Runs of pydoe's Box–Behnken design before centre points: a 2² block on every pair of
-    factors (2k(k − 1) runs), or Box and Behnken's smaller published design for 6–16."""
-    import pydoe
-
-    pairs = 2 * k * (k - 1)
-    if k < 3 or k > 16:
-        return pairs
-    return len(pydoe.bbdesign(k, center=0))
+    return DESIGN_TYPES[study.design.type].points(levels_per_factor(study), options)
 
 
 def _check_size(study: Study, options: Any, problems: _Problems) -> None:
