@@ -44,8 +44,9 @@ def test_unknown_catenary_model_is_named(tmp_path):
 
 def test_borrowed_groups_keep_values_and_sources():
     p = load_parameter_set("larsson_drugge_table1_fe")
-    base, line = load_parameter_set("larsson_drugge_table1"), load_parameter_set(
-        "en50318_2002_reference"
+    base, line = (
+        load_parameter_set("larsson_drugge_table1"),
+        load_parameter_set("en50318_2002_reference"),
     )
     assert p.head_suspension == base.head_suspension and p.catenary == line.catenary
     assert p.source("head_suspension.stiffness_N_per_m") == "seed Table 1 (K)"

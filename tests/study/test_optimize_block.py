@@ -131,7 +131,7 @@ def test_analysis_writes_ridge_and_desirability_that_brute_force_confirms(tmp_pa
     out = tmp_path / "results"
     out.mkdir()
     runs.to_csv(out / "runs.csv", index=False)
-    assert analyse(loaded, out) == []
+    assert analyse(loaded, out, runs, design) == []
     best = json.loads((out / "desirability.json").read_text(), parse_constant=_refuse)
     # every point of a fine polar grid of the runs' circle (inscribed CCD: radius 1, coded)
     radius, angle = np.meshgrid(np.linspace(0, 1, 401), np.linspace(0, 2 * np.pi, 721))

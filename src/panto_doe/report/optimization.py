@@ -13,9 +13,7 @@ from matplotlib.figure import Figure
 
 from panto_doe.report.figures import save_figure
 from panto_doe.report.page import image, table
-
-RIDGE_FILE = "ridge.csv"
-DESIRABILITY_FILE = "desirability.json"
+from panto_doe.results_folder import DESIRABILITY_FILE, RIDGE_FILE
 
 
 def ridge_figure(

@@ -11,8 +11,8 @@ from pathlib import Path
 import pandas as pd
 
 from panto_doe.io import atomic_write_text
+from panto_doe.results_folder import REPORT_FILE
 
-REPORT_FILE = "report.html"
 #: Tables longer than this are folded (``<details>``) in the report.
 FOLD_ROWS = 20
 

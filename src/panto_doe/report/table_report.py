@@ -41,6 +41,6 @@ def build_table_report(out_dir: Path, table_csv: Path, response: str) -> Path:
         + table(_coding_rows(coding))
         + "<p>Text levels are taken in alphabetical order: the first is low (−1).</p>",
         "<h2>Runs</h2>" + table(runs),
-        _analysis(out_dir, response, False, out_dir, runs),
+        _analysis(out_dir, response, False, out_dir),
     ]
     return write_page(out_dir, f"{table_csv.name} — panto_doe analysis", sections)

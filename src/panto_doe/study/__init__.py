@@ -1,7 +1,8 @@
 """Study files and the pipeline behind the ``panto-doe`` commands.
 
 The functions carry the names of the commands: :func:`validate`, :func:`design`,
-:func:`run`, :func:`report`, :func:`simulate`, :func:`analyze`, :func:`discrepancy`;
+:func:`run`, :func:`report`, :func:`simulate`, :func:`analyze` (``discrepancy`` is
+:func:`panto_doe.discrepancy.run_discrepancy`, called by the CLI);
 :func:`load_study` reads and checks a study file.
 
 Each name is imported from its submodule on first use (PEP 562), so a command loads only
@@ -24,7 +25,6 @@ _SOURCES = {
     "run": "pipeline",
     "validate": "pipeline",
     "analyze": "tools",
-    "discrepancy": "tools",
     "parse_assignments": "tools",
     "simulate": "tools",
 }

@@ -25,20 +25,21 @@ from panto_doe.io import atomic_write_text
 from panto_doe.report.reference import (
     FACTORS,
     TABLE3_PRINTED_EFFECTS_N,
+    TABLE3_RESPONSE,
     TABLE3_VALUES_N,
     compare_runs,
     effects_from_values,
     normalise_term,
     run_agreement,
 )
+from panto_doe.results_folder import RUNS_FILE
 
-RESPONSE = "sum_std_N"
 LOW_ORDER = 2  # the summary's signs: main effects and two-factor interactions
 
 
 def _study(folder: Path) -> tuple[pd.DataFrame, dict[str, float], dict]:
     """(runs.csv, effects by term, Lenth dict) of one results folder."""
-    runs_file, effects_file = folder / "runs.csv", folder / "effects.csv"
+    runs_file, effects_file = folder / RUNS_FILE, folder / "effects.csv"
     for path in (runs_file, effects_file, folder / "lenth.json"):
         if not path.is_file():
             raise InputError(
@@ -64,7 +65,7 @@ def _study(folder: Path) -> tuple[pd.DataFrame, dict[str, float], dict]:
 
 
 def _summary(runs: pd.DataFrame, effects: dict[str, float], lenth: dict) -> dict:
-    agreement = run_agreement(compare_runs(runs, RESPONSE))
+    agreement = run_agreement(compare_runs(runs, TABLE3_RESPONSE))
     seed_effects = effects_from_values()
     low = [t for t in seed_effects if t.count(":") < LOW_ORDER]
     held = [t for t in low if np.sign(effects[t]) == np.sign(seed_effects[t])]
@@ -87,6 +88,7 @@ def _summary(runs: pd.DataFrame, effects: dict[str, float], lenth: dict) -> dict
 def compare_table3(folders: dict[str, Path], out: Path) -> dict[str, dict]:
     """Compare the Table 3 studies in ``folders`` (label → results folder) with the seed:
     the tables, ``table3_summary.json`` and ``report.html``."""
+    # deferred: the report loads matplotlib (~0.7 s CPU)
     from panto_doe.report.comparison import comparison_report
 
     summary, runs, effects = table3_tables(folders, out)
@@ -114,7 +116,7 @@ def table3_tables(
     )
     summary = {}
     for label, (study_runs, by_term, lenth) in studies.items():
-        runs[f"{label}_N"] = study_runs[RESPONSE].to_numpy(float)
+        runs[f"{label}_N"] = study_runs[TABLE3_RESPONSE].to_numpy(float)
         effects[f"{label}_N"] = [by_term[t] for t in seed_effects]
         effects[f"{label}_same_sign"] = np.sign(effects[f"{label}_N"]) == np.sign(
             effects["seed_from_values_N"]

@@ -14,30 +14,14 @@ from typing import Any
 
 from pydantic import ValidationError
 
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError, nearest
 from panto_doe.resources import resolve_study
+from panto_doe.schema_base import StrictModel
 from panto_doe.study.checks import check_study, resolved_spans
-from panto_doe.study.schema import DESIGN_OPTIONS, StrictModel, Study
+from panto_doe.study.schema import Study
 from panto_doe.study.validation import errors_from_validation, field_path
-from panto_doe.study.yamlsource import YamlSource, load_yaml, parse_yaml
-
-#: Statistics of each contact-force signal in ``SimulationResult.metrics`` (the model
-#: contract in docs/architecture.md) and their flat names ``total.mean_N`` ….
-FORCE_STATISTICS = ("mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N", "loss_share")
-#: ``front``/``rear``: the WBL88 strips; ``head``: the lumped-mass pantograph's contact;
-#: with several pantographs (``run.trailing_pantographs_m``) prefixed ``p1_`` … ``p4_``.
-CONTACT_SIGNALS = ("front", "rear", "head")
-MAX_PANTOGRAPHS = 4
-FORCE_SIGNALS = (
-    "total",
-    *CONTACT_SIGNALS,
-    *(f"p{i}_{c}" for i in range(1, MAX_PANTOGRAPHS + 1) for c in CONTACT_SIGNALS),
-)
-METRIC_NAMES: tuple[str, ...] = (
-    *(f"{signal}.{stat}" for signal in FORCE_SIGNALS for stat in FORCE_STATISTICS),
-    "sum_std_N",
-    "uplift_at_support_max_mm",  # FE line only: largest contact-wire uplift at a support
-)
+from panto_doe.yamlsource import YamlSource, load_yaml, parse_yaml
 
 
 @dataclass(frozen=True)
@@ -98,6 +82,7 @@ def resolve_parameter_set(reference: str, base_dir: Path) -> str:
 
 def load_parameters(reference: str) -> Any:
     """The parameter set ``reference`` (a name or a path), through the model's loader."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.parameters import load_parameter_set
 
     return load_parameter_set(reference)
@@ -120,6 +105,7 @@ def _parameters_or_error(study: Study, source: YamlSource, reference: str) -> An
 def _with_run_defaults(study: Study) -> Study:
     """The checked study with the spans and window the model takes when the file gives
     none (:func:`panto_doe.model.run.check_spans`), so the lock and report state them."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model.run import check_spans
 
     n_spans, eval_spans = resolved_spans(study)
@@ -236,11 +222,14 @@ def study_from_source(
         study = Study.model_validate(source.data)
     except ValidationError as error:
         raise errors_from_validation(error, Study, source) from None
-    options_model = DESIGN_OPTIONS[study.design.type]
+    options_model = DESIGN_TYPES[study.design.type].options
     try:
         options = options_model.model_validate(study.design.options)
     except ValidationError as error:
         raise errors_from_validation(error, options_model, source, ("design", "options")) from None
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.metrics import METRIC_NAMES
+
     reference = resolve_parameter_set(study.model.parameter_set, file.parent)
     check_study(
         study,

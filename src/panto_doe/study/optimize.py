@@ -14,11 +14,10 @@ from panto_doe.doe.analysis.desirability import Goal, optimize_desirability
 from panto_doe.doe.analysis.response_surface import ResponseSurfaceResult, fit_response_surface
 from panto_doe.doe.analysis.ridge import SENSES, ridge_path
 from panto_doe.io import atomic_write_text
+from panto_doe.results_folder import DESIRABILITY_FILE, RIDGE_FILE
 from panto_doe.study.binding import to_factor
 from panto_doe.study.loading import LoadedStudy
 
-RIDGE_FILE = "ridge.csv"
-DESIRABILITY_FILE = "desirability.json"
 RIDGE_STEPS = 10
 """Radii from the centre to the region's edge in this many equal steps."""
 

@@ -21,8 +21,7 @@ import pandas as pd
 
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
-from panto_doe.study.analysis import RUNS_FILE, analysis_dir
-from panto_doe.study.lock import LOCK_FILE, read_lock
+from panto_doe.results_folder import LOCK_FILE, RUNS_FILE, analysis_dir, read_lock
 
 EFFECT_COLUMNS = ("effect", "verdict", "active")
 ANOVA_COLUMNS = ("F", "p")
