@@ -1,21 +1,27 @@
-"""Benchmark of one reference run (12 spans, 220 km/h): project settings vs Exudyn defaults vs
-the floor variant (built-in linear connectors, project settings), all in this one process.
+"""Benchmark of the WBL88 model's solver levers (issue 12), side by side in one process.
+
+One reference run (Table 1, 12 spans, 220 km/h) per variant. Every lever is measured alone,
+applied to ``step``: today's settings except for the converged default step. The deviations
+are of F_m and σ per strip against ``reference`` (h = 1e-4 s, Exudyn's default nodes and
+Newton tolerance); the ratio is today's CPU time per simulated second over the variant's.
 
 Variants
 --------
-project   generalized-α, h = 1e-3 s, Rxyz nodes, Newton relative tolerance 1e-5, symbolic
-          user functions (the settings simulate() uses by default)
-python    as project, Python user functions instead of symbolic ones
-defaults  generalized-α, h = 1e-4 s, Exudyn's default nodes (Euler parameters) and default
-          Newton (relative tolerance 1e-8), symbolic user functions: also the converged
-          reference the deviations are measured against
-floor     as project, every custom law replaced by built-in linear connectors
+today        h = 1e-3 s, Newton relative tolerance 1e-5, sensors every step (before issue 12)
+step         today at the default step of :class:`~panto_doe.model.RunConditions`
+reference    h = 1e-4 s, Euler-parameter nodes, Newton relative tolerance 1e-8 (Exudyn defaults)
+tolerance    ``step`` with the default Newton relative tolerance
+output       ``step`` with sensors sampled at the default output period, not every step
+sparse       ``step`` with Exudyn's sparse linear solver (EigenSparse) instead of the dense one
+jac_step     ``step`` with a Jacobian update every step (modifiedNewtonJacUpdatePerStep)
+full_newton  ``step`` with full Newton (useModifiedNewton = False)
+euler        ``step`` with Euler-parameter rotation nodes instead of Rxyz
+python       ``step`` with Python user functions instead of symbolic ones
+floor        ``step`` with built-in linear connectors (changes the physics: the floor only)
+default      every default of RunConditions (the kept levers together)
 
-Targets (brief): project ≥ 10× faster than defaults at ≤ 1 % deviation of F_m and σ;
-project ≤ 1.15× the floor. Prints the median of ``--repeats`` runs per variant, as wall time
-and as CPU time of this process (``time.process_time``). The ratios are taken on CPU time:
-the machine is shared (2 cores, several engineers computing), so wall time also counts the
-time spent waiting for a core; with an idle machine both agree.
+Prints the median CPU time (``time.process_time``) of ``--repeats`` interleaved runs: the
+machine is shared (2 cores), so wall time also counts the wait for a core.
 
 Usage: ``python benchmarks/bench_model.py [--repeats 3]``
 """
@@ -25,20 +31,75 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from collections.abc import Callable
+from typing import Any
 
-from panto_doe.model import RunConditions, load_parameter_set, simulate
+from panto_doe.model import RunConditions, build_model, load_parameter_set
+from panto_doe.model.exudyn_loader import load_exudyn
+from panto_doe.model.simulate import compute_metrics, end_time_s, run_model, solver_settings
 
 SPEED_KMH = 220.0
-VARIANTS: dict[str, dict[str, object]] = {
-    "project": {},
-    "python": {"force_backend": "python"},
-    "defaults": {
-        "time_step_s": 1e-4,
-        "rotation_node": "RotationEulerParameters",
-        "newton_relative_tolerance": 1e-8,
-    },
-    "floor": {"force_backend": "linear"},
+STRIPS = ("front", "rear")
+TODAY = {"time_step_s": 1e-3, "newton_relative_tolerance": 1e-5, "output_period_s": 0.0}
+STEP = {**TODAY, "time_step_s": RunConditions(speed_kmh=SPEED_KMH).time_step_s}
+DEFAULT = RunConditions(speed_kmh=SPEED_KMH)
+
+
+def _sparse(s: Any) -> None:
+    s.linearSolver.solverType = load_exudyn().LinearSolverType.EigenSparse
+
+
+def _jacobian_every_step(s: Any) -> None:
+    s.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = True
+
+
+def _full_newton(s: Any) -> None:
+    s.timeIntegration.newton.useModifiedNewton = False
+
+
+Tweak = Callable[[Any], None] | None
+VARIANTS: dict[str, tuple[dict[str, Any], Tweak]] = {
+    "today": (TODAY, None),
+    "step": (STEP, None),
+    "reference": (
+        {
+            "time_step_s": 1e-4,
+            "rotation_node": "RotationEulerParameters",
+            "newton_relative_tolerance": 1e-8,
+        },
+        None,
+    ),
+    "tolerance": ({**STEP, "newton_relative_tolerance": DEFAULT.newton_relative_tolerance}, None),
+    "output": ({**STEP, "output_period_s": DEFAULT.output_period_s}, None),
+    "sparse": (STEP, _sparse),
+    "jac_step": (STEP, _jacobian_every_step),
+    "full_newton": (STEP, _full_newton),
+    "euler": ({**STEP, "rotation_node": "RotationEulerParameters"}, None),
+    "python": ({**STEP, "force_backend": "python"}, None),
+    "floor": ({**STEP, "force_backend": "linear"}, None),
+    "default": ({}, None),
 }
+
+
+def _run(params: Any, settings: dict[str, Any], tweak: Tweak) -> tuple[float, float, dict]:
+    """CPU time [s], simulated time [s] and metrics of one build + solve + statistics."""
+    start = time.process_time()
+    run = RunConditions(speed_kmh=SPEED_KMH, **settings)
+    model = build_model(params, run)
+    solver = solver_settings(run, end_time_s(model), model)
+    if tweak is not None:
+        tweak(solver)
+    try:
+        ts = run_model(model, solver)
+    finally:
+        model.reset()
+    metrics = compute_metrics(ts, params.catenary.span_length_m, run.eval_spans)
+    return time.process_time() - start, float(ts["time_s"].iloc[-1]), metrics
+
+
+def _deviation(m: dict, ref: dict, statistic: str) -> float:
+    """Largest |relative deviation| [%] of ``statistic`` over the strips."""
+    return max(abs(100 * (m[s][statistic] / ref[s][statistic] - 1)) for s in STRIPS)
 
 
 def main() -> None:
@@ -46,41 +107,33 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3, help="runs per variant (median)")
     args = parser.parse_args()
     params = load_parameter_set("larsson_drugge_table1")
-    times: dict[str, list[float]] = {name: [] for name in VARIANTS}
     cpu: dict[str, list[float]] = {name: [] for name in VARIANTS}
+    simulated: dict[str, float] = {}
     metrics: dict[str, dict] = {}
     for _ in range(args.repeats):  # interleaved, so a load change hits every variant alike
-        for name, settings in VARIANTS.items():
-            run = RunConditions(speed_kmh=SPEED_KMH, **settings)
-            start, start_cpu = time.perf_counter(), time.process_time()
-            result = simulate(params, run)
-            times[name].append(time.perf_counter() - start)
-            cpu[name].append(time.process_time() - start_cpu)
-            metrics[name] = result.metrics
-    median = {name: statistics.median(t) for name, t in cpu.items()}
-    median_wall = {name: statistics.median(t) for name, t in times.items()}
-    ref = metrics["defaults"]
-    print(f"reference run: 12 spans at {SPEED_KMH:g} km/h, medians of {args.repeats} runs")
+        for name, (settings, tweak) in VARIANTS.items():
+            seconds, simulated[name], metrics[name] = _run(params, settings, tweak)
+            cpu[name].append(seconds)
+    per_sim = {n: statistics.median(t) / simulated[n] for n, t in cpu.items()}
+    ref = metrics["reference"]
     print(
-        f"{'variant':<9} {'CPU s':>6} {'wall s':>6} {'CPU s of all runs':<24} "
-        f"{'dF_m front/rear %':>19} {'dsigma front/rear %':>21} {'sum_std N':>10}"
+        f"Table 1, 12 spans, {SPEED_KMH:g} km/h; default step {DEFAULT.time_step_s:g} s; "
+        f"medians of {args.repeats} runs; deviations against 'reference'"
+    )
+    print(
+        f"{'variant':<12} {'CPU ms/sim s':>12} {'today/variant':>13} "
+        f"{'max|dF_m| %':>11} {'max|dsig| %':>11}  CPU s of the runs"
     )
     for name in VARIANTS:
-        m = metrics[name]
-        d_mean = [100 * (m[s]["mean_N"] / ref[s]["mean_N"] - 1) for s in ("front", "rear")]
-        d_std = [100 * (m[s]["std_N"] / ref[s]["std_N"] - 1) for s in ("front", "rear")]
         runs = ", ".join(f"{t:.2f}" for t in cpu[name])
         print(
-            f"{name:<9} {median[name]:6.2f} {median_wall[name]:6.2f} {runs:<24} "
-            f"{d_mean[0]:+9.3f}/{d_mean[1]:+8.3f} {d_std[0]:+10.3f}/{d_std[1]:+9.3f} "
-            f"{m['sum_std_N']:10.3f}"
+            f"{name:<12} {1e3 * per_sim[name]:12.1f} {per_sim['today'] / per_sim[name]:13.2f} "
+            f"{_deviation(metrics[name], ref, 'mean_N'):11.3f} "
+            f"{_deviation(metrics[name], ref, 'std_N'):11.3f}  {runs}"
         )
-    speed_up = median["defaults"] / median["project"]
-    wall_speed_up = median_wall["defaults"] / median_wall["project"]
-    print(f"speed-up project vs defaults (CPU): {speed_up:.1f}x (target >= 10x)")
-    print(f"project / floor (CPU): {median['project'] / median['floor']:.2f}x (target <= 1.15x)")
-    print(f"python / symbolic (CPU): {median['python'] / median['project']:.2f}x")
-    print(f"speed-up project vs defaults (wall): {wall_speed_up:.1f}x")
+    ratio = per_sim["today"] / per_sim["default"]
+    verdict = "met" if ratio >= 3.0 else f"MISSED by {3.0 / ratio:.2f}x"
+    print(f"default vs today per simulated second (CPU): {ratio:.2f}x (goal >= 3x: {verdict})")
 
 
 if __name__ == "__main__":

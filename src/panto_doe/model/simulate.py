@@ -187,12 +187,17 @@ def lowpass_hz(model_or_parameters: Any, run: RunConditions) -> float:
     return CATENARY_KINDS[parameters.catenary_kind].default_lowpass_hz
 
 
-def run_model(model: BuiltModel) -> pd.DataFrame:
-    """Solve an assembled model and return its time series (SimulationError on failure)."""
+def run_model(model: BuiltModel, settings: Any = None) -> pd.DataFrame:
+    """Solve an assembled model and return its time series (SimulationError on failure).
+
+    ``settings``: Exudyn SimulationSettings to solve with (None: :func:`solver_settings`;
+    benchmarks/bench_model.py passes modified ones to measure solver levers).
+    """
     exu = load_exudyn()
     run = model.run
     t_end = end_time_s(model)
-    settings = solver_settings(run, t_end, model)
+    if settings is None:
+        settings = solver_settings(run, t_end, model)
     model.deadline_s[0] = time.perf_counter() + run.time_limit_s
     try:
         ok = exu.SolveDynamic(
