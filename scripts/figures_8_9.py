@@ -46,7 +46,6 @@ PARAMETER_SET = "larsson_drugge_table1"
 SPEEDS_KMH = tuple(float(v) for v in range(150, 301, 10))
 X2_DESIGN_SPEED_KMH = 210.0  # seed: "The train has a design speed of 210 km/h"
 N_SPANS, EVAL_SPANS = 12, (5, 7)  # seed: 12 spans, the two intermediate ones evaluated
-TIME_STEP_S = 5e-4  # high speeds and Table 2 minimum lose contact (data/model_assumptions.md)
 C_PATH, F_PATH = "head_suspension.viscous_damping_Ns_per_m", "head_suspension.friction_N"
 #: Figure 9's suspensions: label → (C [Ns/m], F [N], line style); None = the parameter set's.
 SUSPENSIONS = {
@@ -70,7 +69,6 @@ def sweep_runs() -> tuple[list[dict], list[str]]:
                         "speed_kmh": v,
                         "n_spans": N_SPANS,
                         "eval_spans": list(EVAL_SPANS),
-                        "time_step_s": TIME_STEP_S,
                     },
                 }
             )

@@ -12,7 +12,6 @@ run:
   speed_kmh: 220
   n_spans: 12
   eval_spans: [5, 7]
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 factors:
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, low: 1.0, high: 10.0, unit: Ns/m}
   - {name: F, path: head_suspension.friction_N, low: 0.1, high: 1.0, unit: N}

@@ -12,7 +12,6 @@ run:
   speeds_kmh: [200, 250, 300]
   n_spans: 12               # 12 x 60 m: the trailing head (200 m behind) crosses spans 5-7 before the leading one reaches the far anchor
   eval_spans: [5, 7]
-  time_step_s: 5.0e-4       # as the single-pantograph FE studies
   trailing_pantographs_m: [200.0]   # assumed: a stated distance of the order of two coupled units
 factors:
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, unit: Ns/m}

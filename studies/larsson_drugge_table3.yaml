@@ -13,7 +13,6 @@ run:
   speed_kmh: 220            # seed: "The factorial design study was performed for a speed of 220 km/h"
   n_spans: 12               # seed: "run for 12 spans"
   eval_spans: [5, 7]        # seed: "evaluated for the two intermediate spans"
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 factors:                    # ranges: seed Table 2 (min = −, max = +)
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, low: 1.0, high: 10.0, unit: Ns/m,
      description: viscous damping of each head suspension}

@@ -13,7 +13,6 @@ run:
   speed_kmh: 220            # seed: "The factorial design study was performed for a speed of 220 km/h"
   n_spans: 10               # the EN 50318 reference line's span count
   eval_spans: [4, 6]        # the two middle spans, clear of both anchors
-  time_step_s: 5.0e-4       # as the lumped study: the WBL88 strips at the Table 2 corners need it (data/model_assumptions.md)
 factors:                    # ranges: seed Table 2 (min = −, max = +)
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, low: 1.0, high: 10.0, unit: Ns/m,
      description: viscous damping of each head suspension}

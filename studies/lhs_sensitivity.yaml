@@ -9,7 +9,6 @@ model:
 run:
   n_spans: 12
   eval_spans: [5, 7]
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 factors:
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, low: 1.0, high: 10.0, unit: Ns/m}
   - {name: K, path: head_suspension.stiffness_N_per_m, low: 950.0, high: 1250.0, unit: N/m}

@@ -10,7 +10,6 @@ run:
   speed_sweep_kmh: {start_kmh: 150, stop_kmh: 300, step_kmh: 10}   # seed: "150 km/h to 300 km/h with an increment of 10 km/h"
   n_spans: 12
   eval_spans: [5, 7]
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 design:
   type: speed_sweep
 responses: [total.mean_N, total.std_N, total.stat_max_N, total.stat_min_N, sum_std_N]

@@ -11,7 +11,6 @@ run:
   speed_sweep_kmh: {start_kmh: 150, stop_kmh: 300, step_kmh: 25}   # 25 km/h steps: 7 speeds (an FE run costs ~10x a lumped one)   # seed: "150 km/h to 300 km/h with an increment of 10 km/h"
   n_spans: 10               # the EN 50318 reference line
   eval_spans: [4, 6]
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 design:
   type: speed_sweep
 responses: [total.mean_N, total.std_N, total.stat_max_N, total.stat_min_N, sum_std_N]

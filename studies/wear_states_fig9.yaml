@@ -10,7 +10,6 @@ run:
   speed_sweep_kmh: {start_kmh: 150, stop_kmh: 300, step_kmh: 10}
   n_spans: 12
   eval_spans: [5, 7]
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 factors:
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, unit: Ns/m}
   - {name: F, path: head_suspension.friction_N, unit: N}

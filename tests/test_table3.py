@@ -18,15 +18,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from panto_doe.doe.runner import run_batch
 from panto_doe.model import evaluate
 
 ROOT = Path(__file__).resolve().parents[1]
 SCRIPT = ROOT / "scripts" / "calibrate_table3.py"
-# the reference study's step (5e-4 s: Table 2 corners lose contact, data/model_assumptions.md)
-STUDY = yaml.safe_load((ROOT / "studies" / "larsson_drugge_table3.yaml").read_text())
 
 
 def _calibration_module():
@@ -41,8 +38,6 @@ def _calibration_module():
 def table3_values() -> np.ndarray:
     cal = _calibration_module()
     runs = cal.table3_runs({}, n_spans=cal.SEED_SPANS)  # shipped values, seed's 12 spans
-    for run in runs:
-        run["run"]["time_step_s"] = STUDY["run"]["time_step_s"]
     table = run_batch(evaluate, runs, workers=2, timeout_s=300.0, progress=False)
     assert (table["status"] == "ok").all(), table.loc[table["status"] != "ok", "error"].tolist()
     values = table[cal.RESPONSE].to_numpy(float)

@@ -22,10 +22,24 @@ MIN_SPANS = 3
 #: Most spans of a run (200 spans of 60 m are 12 km: far longer than any evaluation needs).
 MAX_SPANS = 200
 #: Solver steps [s] the model is verified at: h ≤ 1e-3 s is the largest step shown
-#: converged (F_m and σ move < 1 % when it is halved: tests/model/test_convergence.py,
-#: tests/model/test_fe_convergence.py); h ≥ 1e-4 s the smallest step run and measured
-#: (data/model_assumptions.md down to 1.25e-4 s, benchmarks/bench_model.py at 1e-4 s).
+#: converged at the seed's Table 1 values (F_m and σ move < 1 % when it is halved:
+#: tests/model/test_convergence.py, tests/model/test_fe_convergence.py); h ≥ 1e-4 s the
+#: smallest step run and measured (data/model_assumptions.md down to 1.25e-4 s,
+#: benchmarks/bench_model.py at 1e-4 s).
 TIME_STEP_RANGE_S = (1e-4, 1e-3)
+#: Default solver step [s] of every run (simulate, studies, discrepancy workflow). At the
+#: Table 2 corners the strips hit the end stops and lose contact, and h = 1e-3 s is 6–8 % off
+#: there (seed Table 3 runs 9 and 11; C−K+F−S+ at 220 km/h: 58.94 N at 1e-3 s, 63.76 N at
+#: 5e-4 s, 64.22 N at 2.5e-4 s); 5e-4 s against a quarter of it:
+#: benchmarks/convergence_defaults.py and data/model_assumptions.md.
+DEFAULT_TIME_STEP_S = 5e-4
+#: Default Newton relative tolerance: 1e-4 moves F_m and σ by ≤ 0.11 % against 1e-5 at the
+#: worst Table 2 corner (benchmarks/bench_model.py, lever ``tolerance``), a tenth of the 1 %
+#: convergence budget, and saves ~16 % of the Newton iterations.
+DEFAULT_NEWTON_TOLERANCE = 1e-4
+#: Default output (sensor) period [s]: the time series at 1 kHz, not every solver step
+#: (F_m and σ move ≤ 0.01 % against every step of 5e-4 s, benchmarks/bench_model.py).
+DEFAULT_OUTPUT_PERIOD_S = 1e-3
 
 
 def middle_spans(n_spans: int) -> tuple[int, int]:
@@ -104,8 +118,8 @@ def check_time_step(time_step_s: object) -> float:
             "time step outside the range the model is verified at",
             field="run.time_step_s",
             value=time_step_s,
-            allowed=f"{low:g} ≤ h ≤ {high:g} s (h ≤ 1e-3 s converged within 1 % when "
-            "halved, tests/model/test_convergence.py; 1e-4 s the smallest step measured)",
+            allowed=f"{low:g} ≤ h ≤ {high:g} s (h ≤ 1e-3 s converged within 1 % at Table 1 "
+            "when halved, tests/model/test_convergence.py; 1e-4 s the smallest step measured)",
         )
     return float(time_step_s)
 
@@ -126,10 +140,11 @@ class RunConditions:
         0-based, of the seed's 12, "the two intermediate spans"). A tuple after construction;
         :func:`check_spans` states the rule.
     time_step_s : float
-        Constant step of the generalized-α integrator [s] (project: 1e-3; allowed
-        :data:`TIME_STEP_RANGE_S`, see :func:`check_time_step`).
+        Constant step of the generalized-α integrator [s] (default
+        :data:`DEFAULT_TIME_STEP_S`; allowed :data:`TIME_STEP_RANGE_S`, see
+        :func:`check_time_step`).
     newton_relative_tolerance : float
-        Newton relative tolerance (project 1e-5, Exudyn default 1e-8; notes/exudyn.md).
+        Newton relative tolerance (default :data:`DEFAULT_NEWTON_TOLERANCE`, Exudyn's 1e-8).
     spectral_radius : float
         Generalized-α spectral radius at infinity (Exudyn default 0.9).
     rotation_node : str
@@ -140,7 +155,8 @@ class RunConditions:
     configuration : str
         ``full`` 3D pantograph or ``reduced`` (frame locked, strips in pure heave).
     output_period_s : float
-        Sensor sampling period [s]; 0 means every time step.
+        Sensor sampling period [s] (default :data:`DEFAULT_OUTPUT_PERIOD_S`); 0 means
+        every time step.
     time_limit_s : float
         Wall-time guard [s]; a run that exceeds it stops and raises SimulationError.
     trailing_pantographs_m : tuple of float
@@ -154,13 +170,13 @@ class RunConditions:
     speed_kmh: float
     n_spans: int = DEFAULT_N_SPANS
     eval_spans: tuple[int, int] | None = None
-    time_step_s: float = 1e-3
-    newton_relative_tolerance: float = 1e-5
+    time_step_s: float = DEFAULT_TIME_STEP_S
+    newton_relative_tolerance: float = DEFAULT_NEWTON_TOLERANCE
     spectral_radius: float = 0.9
     rotation_node: str = "RotationRxyz"
     force_backend: str = "symbolic"
     configuration: str = "full"
-    output_period_s: float = 0.0
+    output_period_s: float = DEFAULT_OUTPUT_PERIOD_S
     time_limit_s: float = 300.0
     trailing_pantographs_m: tuple[float, ...] = ()
     lowpass_hz: float | None = None

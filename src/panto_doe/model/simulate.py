@@ -1,7 +1,8 @@
 """Run one pantograph–catenary simulation and compute the seed's contact-force statistics.
 
-Project solver settings (notes/exudyn.md, measured): generalized-α, constant step
-``run.time_step_s`` (1e-3 s), Rxyz rotation nodes, Newton relative tolerance 1e-5, the fast
+Project solver settings (defaults in :mod:`panto_doe.model.run`): generalized-α, constant
+step ``run.time_step_s`` (5e-4 s), Rxyz rotation nodes, Newton relative tolerance 1e-4,
+sensors sampled every ``run.output_period_s`` (1e-3 s), the fast
 Exudyn module (``sys.exudynFast = True``, :mod:`panto_doe.model.exudyn_loader`), no
 solution file, sensors stored internally. The system is ``SC.Reset()`` after each run
 (memory leak with symbolic user functions otherwise).
@@ -214,10 +215,8 @@ def run_model(model: BuiltModel, settings: Any = None) -> pd.DataFrame:
     if ok is False:
         raise SimulationError(f"solver did not converge at {run}")
     ts = _timeseries(model)
-    if (
-        not np.isfinite(ts.to_numpy()).all()
-        or ts["time_s"].iloc[-1] < t_end - 1.5 * run.time_step_s
-    ):
+    sample_s = max(run.time_step_s, settings.solution.sensors.writePeriod)
+    if not np.isfinite(ts.to_numpy()).all() or ts["time_s"].iloc[-1] < t_end - 1.5 * sample_s:
         raise SimulationError(f"incomplete or non-finite solution at {run}")
     return ts
 
