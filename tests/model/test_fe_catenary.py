@@ -309,7 +309,7 @@ def test_element_length_the_time_step_cannot_resolve():
     # 300 km/h = 83 m/s: the largest allowed step (1e-3 s) crosses 0.083 m, so a 0.15 m
     # element is crossed in fewer than the 2 steps the contact needs
     short = PARAMS.with_overrides({"catenary.element_length_m": 0.15})
-    run = RunConditions(speed_kmh=300.0, n_spans=3, eval_spans=(1, 2))
+    run = RunConditions(speed_kmh=300.0, n_spans=3, eval_spans=(1, 2), time_step_s=1e-3)
     with pytest.raises(InputError) as info:
         build_model(short, run)
     assert info.value.field == "catenary.element_length_m"
