@@ -22,9 +22,9 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from panto_doe.model import RunConditions, load_parameter_set, load_table2_ranges, simulate
+from panto_doe.model.simulate import contact_names
 
 SPEEDS_KMH = (220.0, 300.0)
-STRIPS = ("front", "rear")
 GOAL_PERCENT = 1.0  # issue 12, goal 1
 
 
@@ -42,10 +42,12 @@ def table2_corners() -> list[tuple[str, dict[str, float]]]:
 
 
 def _stats(task: tuple[str, dict[str, float], dict[str, Any]]) -> dict[str, tuple[float, float]]:
-    """(F_m, σ) per strip of one run (``task``: parameter set, overrides, run conditions)."""
+    """(F_m, σ) per contact point of one run (``task``: parameter set, overrides, run
+    conditions): the strips of the WBL88, the one contact of a lumped-mass pantograph."""
     set_name, overrides, run = task
     result = simulate(load_parameter_set(set_name).with_overrides(overrides), RunConditions(**run))
-    return {s: (result.metrics[s]["mean_N"], result.metrics[s]["std_N"]) for s in STRIPS}
+    names = contact_names(result.timeseries)
+    return {n: (result.metrics[n]["mean_N"], result.metrics[n]["std_N"]) for n in names}
 
 
 def _cases(fe: bool) -> list[tuple[str, str, dict[str, float], dict[str, Any]]]:
@@ -76,19 +78,19 @@ def main() -> None:
         results = list(pool.map(_stats, tasks))
     print(f"F_m and sigma per strip [N] at h = {h:g} s and h/4; deviation = h vs h/4 [%]")
     print(
-        f"{'case':<28} {'strip':<5} {'F_m h':>8} {'F_m h/4':>8} {'dF_m %':>7} "
+        f"{'case':<28} {'point':<7} {'F_m h':>8} {'F_m h/4':>8} {'dF_m %':>7} "
         f"{'sig h':>7} {'sig h/4':>7} {'dsig %':>7}"
     )
     worst = 0.0
     for i, (label, *_) in enumerate(cases):
         coarse, fine = results[2 * i], results[2 * i + 1]
-        for strip in STRIPS:
+        for strip in coarse:
             (m1, s1), (m2, s2) = coarse[strip], fine[strip]
             dm, ds = 100 * (m1 / m2 - 1), 100 * (s1 / s2 - 1)
             worst = max(worst, abs(dm), abs(ds))
             flag = "" if max(abs(dm), abs(ds)) <= GOAL_PERCENT else "  > 1 %"
             print(
-                f"{label:<28} {strip:<5} {m1:8.3f} {m2:8.3f} {dm:+7.3f} "
+                f"{label:<28} {strip:<7} {m1:8.3f} {m2:8.3f} {dm:+7.3f} "
                 f"{s1:7.3f} {s2:7.3f} {ds:+7.3f}{flag}"
             )
     verdict = "met" if worst <= GOAL_PERCENT else "MISSED"
