@@ -30,15 +30,17 @@ TIME_STEP_RANGE_S = (1e-4, 1e-3)
 #: Default solver step [s] of every run (simulate, studies, discrepancy workflow). At the
 #: Table 2 corners the strips hit the end stops and lose contact, and h = 1e-3 s is 6–8 % off
 #: there (seed Table 3 runs 9 and 11; C−K+F−S+ at 220 km/h: 58.94 N at 1e-3 s, 63.76 N at
-#: 5e-4 s, 64.22 N at 2.5e-4 s); 5e-4 s against a quarter of it:
-#: benchmarks/convergence_defaults.py and data/model_assumptions.md.
+#: 5e-4 s, 64.22 N at 2.5e-4 s). 5e-4 s against a quarter of it
+#: (benchmarks/convergence_defaults.py): F_m within 0.7 % everywhere, σ within 1 % at Table 1
+#: and 62 of the 68 corner values; the six others, at C− F− where the strips lose contact,
+#: 1.2–19 % off and not smooth in h (data/model_assumptions.md).
 DEFAULT_TIME_STEP_S = 5e-4
-#: Default Newton relative tolerance: 1e-4 moves F_m and σ by ≤ 0.11 % against 1e-5 at the
-#: worst Table 2 corner (benchmarks/bench_model.py, lever ``tolerance``), a tenth of the 1 %
-#: convergence budget, and saves ~16 % of the Newton iterations.
+#: Default Newton relative tolerance: 1e-4 instead of 1e-5 moves σ by −0.11 % at C−K+F−S+
+#: 220 km/h and F_m and σ by ≤ 0.01 % at Table 1 (data/model_assumptions.md;
+#: benchmarks/bench_model.py, lever ``tolerance``), and saves ~10 % of the CPU time.
 DEFAULT_NEWTON_TOLERANCE = 1e-4
 #: Default output (sensor) period [s]: the time series at 1 kHz, not every solver step
-#: (F_m and σ move ≤ 0.01 % against every step of 5e-4 s, benchmarks/bench_model.py).
+#: (F_m and σ move ≤ 0.01 % at Table 1, benchmarks/bench_model.py, lever ``output``).
 DEFAULT_OUTPUT_PERIOD_S = 1e-3
 
 
