@@ -7,12 +7,15 @@ Newton tolerance); the ratio is today's CPU time per simulated second over the v
 
 Variants
 --------
-today        h = 1e-3 s, Newton relative tolerance 1e-5, sensors every step (before issue 12)
+today        h = 1e-3 s, Newton relative tolerance 1e-5, sensors every step, dense linear
+             solver (before issue 12)
 step         today at the default step of :class:`~panto_doe.model.RunConditions`
-reference    h = 1e-4 s, Euler-parameter nodes, Newton relative tolerance 1e-8 (Exudyn defaults)
+reference    h = 1e-4 s, Euler-parameter nodes, Newton relative tolerance 1e-8 (Exudyn defaults),
+             sensors every step
 tolerance    ``step`` with the default Newton relative tolerance
 output       ``step`` with sensors sampled at the default output period, not every step
 sparse       ``step`` with Exudyn's sparse linear solver (EigenSparse) instead of the dense one
+             (the default from ``simulate.SPARSE_FROM_COORDINATES`` coordinates)
 jac_step     ``step`` with a Jacobian update every step (modifiedNewtonJacUpdatePerStep)
 full_newton  ``step`` with full Newton (useModifiedNewton = False)
 euler        ``step`` with Euler-parameter rotation nodes instead of Rxyz
@@ -45,38 +48,45 @@ STEP = {**TODAY, "time_step_s": RunConditions(speed_kmh=SPEED_KMH).time_step_s}
 DEFAULT = RunConditions(speed_kmh=SPEED_KMH)
 
 
+def _dense(s: Any) -> None:
+    s.linearSolver.solverType = load_exudyn().LinearSolverType.EXUdense
+
+
 def _sparse(s: Any) -> None:
     s.linearSolver.solverType = load_exudyn().LinearSolverType.EigenSparse
 
 
 def _jacobian_every_step(s: Any) -> None:
+    _dense(s)
     s.timeIntegration.newton.modifiedNewtonJacUpdatePerStep = True
 
 
 def _full_newton(s: Any) -> None:
+    _dense(s)
     s.timeIntegration.newton.useModifiedNewton = False
 
 
 Tweak = Callable[[Any], None] | None
 VARIANTS: dict[str, tuple[dict[str, Any], Tweak]] = {
-    "today": (TODAY, None),
-    "step": (STEP, None),
+    "today": (TODAY, _dense),
+    "step": (STEP, _dense),
     "reference": (
         {
             "time_step_s": 1e-4,
             "rotation_node": "RotationEulerParameters",
             "newton_relative_tolerance": 1e-8,
+            "output_period_s": 0.0,
         },
         None,
     ),
-    "tolerance": ({**STEP, "newton_relative_tolerance": DEFAULT.newton_relative_tolerance}, None),
-    "output": ({**STEP, "output_period_s": DEFAULT.output_period_s}, None),
+    "tolerance": ({**STEP, "newton_relative_tolerance": DEFAULT.newton_relative_tolerance}, _dense),
+    "output": ({**STEP, "output_period_s": DEFAULT.output_period_s}, _dense),
     "sparse": (STEP, _sparse),
     "jac_step": (STEP, _jacobian_every_step),
     "full_newton": (STEP, _full_newton),
-    "euler": ({**STEP, "rotation_node": "RotationEulerParameters"}, None),
-    "python": ({**STEP, "force_backend": "python"}, None),
-    "floor": ({**STEP, "force_backend": "linear"}, None),
+    "euler": ({**STEP, "rotation_node": "RotationEulerParameters"}, _dense),
+    "python": ({**STEP, "force_backend": "python"}, _dense),
+    "floor": ({**STEP, "force_backend": "linear"}, _dense),
     "default": ({}, None),
 }
 

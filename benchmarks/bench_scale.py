@@ -8,11 +8,15 @@ Every run with the default :class:`~panto_doe.model.RunConditions` except the va
   lumped line (``larsson_drugge_table1``, 220 km/h) and on the FE line
   (``larsson_drugge_table1_fe``, 300 km/h).
 
+``--dense`` solves the lumped-line runs with Exudyn's dense linear solver (the default picks
+the sparse one from ``simulate.SPARSE_FROM_COORDINATES`` coordinates; the FE line is always
+sparse): run both to compare.
+
 Prints per run the CPU time (``time.process_time``, median of ``--repeats``), the wall
 time, the simulated time, CPU time per simulated second and its ratio to the first row of
 its group.
 
-Usage: ``python benchmarks/bench_scale.py [--repeats 1]``
+Usage: ``python benchmarks/bench_scale.py [--repeats 1] [--dense]``
 """
 
 from __future__ import annotations
@@ -23,7 +27,9 @@ import time
 from typing import Any
 
 from panto_doe.errors import InputError
-from panto_doe.model import RunConditions, load_parameter_set, simulate
+from panto_doe.model import RunConditions, build_model, load_parameter_set
+from panto_doe.model.exudyn_loader import load_exudyn
+from panto_doe.model.simulate import end_time_s, run_model, solver_settings
 
 #: Distance between successive pantographs [m]: the third head's evaluation window (spans
 #: 5-7 of 12) is passed before the leading head reaches the line's end.
@@ -57,34 +63,44 @@ def _cases() -> dict[str, list[tuple[str, str, dict[str, Any]]]]:
     }
 
 
-def _measure(set_name: str, run: dict[str, Any], repeats: int) -> tuple[float, float, float]:
-    """Median CPU time, median wall time and simulated time [s] of one case."""
+def _measure(
+    set_name: str, run: dict[str, Any], repeats: int, dense: bool
+) -> tuple[float, float, float]:
+    """Median CPU time, median wall time and simulated time [s] of build + solve."""
     params = load_parameter_set(set_name)
     cpu, wall = [], []
     for _ in range(repeats):
         start, start_cpu = time.perf_counter(), time.process_time()
-        result = simulate(params, RunConditions(**run))
+        model = build_model(params, RunConditions(**run))
+        settings = solver_settings(model.run, end_time_s(model), model)
+        if dense and not model.drawing.get("line", {}).get("sparse"):
+            settings.linearSolver.solverType = load_exudyn().LinearSolverType.EXUdense
+        try:
+            ts = run_model(model, settings)
+        finally:
+            model.reset()
         cpu.append(time.process_time() - start_cpu)
         wall.append(time.perf_counter() - start)
-    simulated = float(result.timeseries["time_s"].iloc[-1])
-    return statistics.median(cpu), statistics.median(wall), simulated
+    return statistics.median(cpu), statistics.median(wall), float(ts["time_s"].iloc[-1])
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=1, help="runs per case (median)")
+    parser.add_argument("--dense", action="store_true", help="the dense linear solver always")
     args = parser.parse_args()
     try:
         RunConditions(speed_kmh=220.0, n_spans=1)
     except InputError as exc:
         print(f"1 span: refused by the run rule: {exc}")
-    print(f"default step {RunConditions(speed_kmh=220.0).time_step_s:g} s")
+    solver = "dense" if args.dense else "default (sparse from SPARSE_FROM_COORDINATES)"
+    print(f"default step {RunConditions(speed_kmh=220.0).time_step_s:g} s; {solver} solver")
     print(f"{'case':<18} {'CPU s':>7} {'wall s':>7} {'sim s':>6} {'CPU/sim s':>9} {'vs first':>8}")
     for group, cases in _cases().items():
         print(group)
         first = None
         for label, set_name, run in cases:
-            cpu, wall, simulated = _measure(set_name, run, args.repeats)
+            cpu, wall, simulated = _measure(set_name, run, args.repeats, args.dense)
             per_sim = cpu / simulated
             first = first or per_sim
             print(

@@ -53,7 +53,8 @@ def _stats(task: tuple[str, dict[str, float], dict[str, Any]]) -> dict[str, tupl
 def _cases(fe: bool) -> list[tuple[str, str, dict[str, float], dict[str, Any]]]:
     """(label, parameter set, overrides, run conditions without the step) of every case."""
     if fe:
-        run = {"speed_kmh": 300.0, "n_spans": 10, "eval_spans": (4, 6)}
+        # wall-time guard raised: a quarter step of the FE line is ~10 CPU-s per simulated s
+        run = {"speed_kmh": 300.0, "n_spans": 10, "eval_spans": (4, 6), "time_limit_s": 3600.0}
         sets = ("en50318_2002_reference", "larsson_drugge_table1_fe")
         return [(f"{name} 300", name, {}, run) for name in sets]
     return [

@@ -29,6 +29,12 @@ from panto_doe.model.filters import lowpass
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
 
+#: Fewest system coordinates (ODE2 + algebraic) solved with Exudyn's sparse linear solver:
+#: one WBL88 on the lumped line (44 + 45) solves 2-6 % faster sparse than dense, two 1.3x and
+#: three 1.7x faster (benchmarks/bench_model.py lever ``sparse``, benchmarks/bench_scale.py
+#: with and without ``--dense``); smaller systems were not measured and stay dense.
+SPARSE_FROM_COORDINATES = 89
+
 STATISTICS = ("mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N", "loss_share")
 
 
@@ -62,8 +68,9 @@ class SimulationResult:
 def solver_settings(run: RunConditions, end_time_s: float, model: BuiltModel | None = None) -> Any:
     """Exudyn SimulationSettings for ``run`` (project settings unless ``run`` says otherwise).
 
-    A model with a sparse catenary (``model.drawing["line"]["sparse"]``) gets Exudyn's sparse
-    linear solver; the small rigid-body systems keep the dense default.
+    A model with a sparse catenary (``model.drawing["line"]["sparse"]``) or at least
+    :data:`SPARSE_FROM_COORDINATES` system coordinates gets Exudyn's sparse linear solver;
+    smaller systems keep the dense default.
     """
     exu = load_exudyn()
     s = exu.SimulationSettings()
@@ -77,9 +84,18 @@ def solver_settings(run: RunConditions, end_time_s: float, model: BuiltModel | N
     s.solution.sensors.writePeriod = run.output_period_s or run.time_step_s
     s.show.statistics = False
     s.show.computationTime = False
-    if model is not None and model.drawing.get("line", {}).get("sparse"):
+    if model is not None and (
+        model.drawing.get("line", {}).get("sparse")
+        or _coordinates(model) >= SPARSE_FROM_COORDINATES
+    ):
         s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     return s
+
+
+def _coordinates(model: BuiltModel) -> int:
+    """Coordinates the solver iterates on: ODE2 and algebraic (an assembled system)."""
+    data = model.mbs.systemData
+    return len(data.GetODE2Coordinates()) + len(data.GetAECoordinates())
 
 
 def end_time_s(model: BuiltModel) -> float:
