@@ -14,6 +14,7 @@ itself, of the other responses in ``analysis/<response>/``), ``figures/`` and
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import sys
 from collections.abc import Callable, Iterator
@@ -27,16 +28,18 @@ import yaml
 import panto_doe
 from panto_doe.errors import InputError
 from panto_doe.io import output_folder, write_table
-from panto_doe.study.analysis import RUNS_FILE, analyse
-from panto_doe.study.binding import DesignTable, design_table, run_inputs
-from panto_doe.study.loading import METRIC_NAMES, LoadedStudy, load_parameters, load_study
-from panto_doe.study.lock import LOCK_FILE, lock_document, write_lock
-from panto_doe.study.outputs import (
+from panto_doe.results_folder import (
     CACHE_DIR,
     DESIGN_CODED_FILE,
     DESIGN_FILE,
-    clear_study_files,
+    LOCK_FILE,
+    RUNS_FILE,
 )
+from panto_doe.study.analysis import analyse
+from panto_doe.study.binding import DesignTable, design_table, run_inputs
+from panto_doe.study.loading import LoadedStudy, load_parameters, load_study
+from panto_doe.study.lock import lock_document, write_lock
+from panto_doe.study.outputs import clear_study_files
 from panto_doe.study.owner import own_folder
 from panto_doe.study.timeseries import check_kept_runs, keep_timeseries
 
@@ -170,20 +173,22 @@ def _write_design(loaded: LoadedStudy, table: DesignTable, out_dir: Path) -> Non
         write_table(out_dir / DESIGN_CODED_FILE, table.coded)
 
 
-def cache_salt(loaded: LoadedStudy) -> str:
-    """Salt of the run cache: the model's source code and the parameter set's values.
+def cache_salt(parameters: Any) -> str:
+    """Salt of the run cache: the package version, the model's source code and the values
+    of the parameter set the runs are evaluated with.
 
-    The runner keys each run by a hash of its inputs; the inputs name the parameter set but
-    do not hold its values, so the values (and the model code that turns them into forces)
-    go into the salt: editing either invalidates the cached runs.
+    The runner keys each run by a hash of its inputs (set name, overrides, run conditions)
+    and this salt. The inputs name the parameter set but do not hold its values, so their
+    hash is here; the model code stays in the key too, since a result is a function of the
+    code as much as of the values: a changed force law in a checkout (same version) must not
+    return the old runs.
     """
     digest = hashlib.sha256(panto_doe.__version__.encode())
     model_dir = Path(panto_doe.__file__).parent / "model"
     for source in sorted(model_dir.rglob("*.py")):
         digest.update(source.relative_to(model_dir).as_posix().encode())
         digest.update(source.read_bytes())
-    values = load_parameters(loaded.parameter_set).to_dict()
-    digest.update(repr(sorted(values.items())).encode())
+    digest.update(repr(sorted(parameters.to_dict().items())).encode())
     return digest.hexdigest()
 
 
@@ -193,16 +198,22 @@ def run_table(table: DesignTable, batch: pd.DataFrame) -> pd.DataFrame:
     One row per run in standard order; factor columns named as in the study, responses by
     their metric names (units in the names), ``status`` (ok | failed | timeout), ``error``.
     """
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.metrics import METRIC_NAMES
+
     responses = [c for c in METRIC_NAMES if c in batch.columns]
     kept = batch[["run_id", *responses, *RECORD_COLUMNS]]
     merged = table.natural.merge(kept, on="run_id", how="left", validate="one_to_one")
     return merged.sort_values("std_order").reset_index(drop=True)
 
 
-def _evaluate() -> Callable[[dict[str, Any]], dict[str, float]]:
-    from panto_doe.model import evaluate
+def _evaluate(parameters: Any) -> Callable[[dict[str, Any]], dict[str, float]]:
+    """The runner's function: the model's evaluation bound to the study's parameter set,
+    loaded once here instead of once per run."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    from panto_doe.model.evaluate import evaluate_with
 
-    return evaluate
+    return functools.partial(evaluate_with, parameters)
 
 
 def execute(
@@ -221,13 +232,15 @@ def execute(
     Returns the run table and the ids of runs whose failure or timeout was reported from
     the cache (none with ``retry_failed``).
     """
+    # deferred: the runner and its executors take ~0.35 s CPU to import
     from panto_doe.doe.cache import ResultCache, cache_key
     from panto_doe.doe.runner import run_batch
 
     execution = loaded.study.execution
     inputs = run_inputs(loaded, table)
     order = table.natural["run_order"].argsort().tolist()
-    salt = cache_salt(loaded)
+    parameters = load_parameters(loaded.parameter_set)
+    salt = cache_salt(parameters)
     cache = ResultCache(out_dir / CACHE_DIR)
     failed_cached = [
         str(table.run_ids[i])
@@ -237,7 +250,7 @@ def execute(
         and hit.status != "ok"
     ]
     batch = run_batch(
-        _evaluate(),
+        _evaluate(parameters),
         [inputs[i] for i in order],
         run_ids=[table.run_ids[i] for i in order],
         backend=backend or execution.backend,
@@ -284,6 +297,7 @@ def run(
     file; they are checked before any run and recorded in ``study.lock.yaml``
     (``command_line``) and the report.
     """
+    # deferred: the report loads matplotlib (~0.7 s CPU)
     from panto_doe.report import build_report
 
     loaded, table = validate(study_file, parameter_set=parameter_set, overrides=overrides)
@@ -302,13 +316,14 @@ def run(
         )
         failed = [str(run_id) for run_id in runs.loc[runs["status"] != "ok", "run_id"]]
         keep_timeseries(loaded, table, runs, out_dir)
-        analyse(loaded, out_dir, runs_failed=bool(failed))
+        analyse(loaded, out_dir, runs, table, runs_failed=bool(failed))
         report_path = build_report(out_dir)
     return RunSummary(out_dir, len(runs), failed, report_path, failed_cached)
 
 
 def report(results_dir: str | Path) -> Path:
     """Rebuild ``report.html`` (and its figures) from a results folder alone."""
+    # deferred: the report loads matplotlib (~0.7 s CPU)
     from panto_doe.report import build_report
 
     return build_report(Path(results_dir))

@@ -1,8 +1,7 @@
-"""Single-run and table tools behind ``panto-doe simulate``, ``analyze`` and ``discrepancy``.
+"""Single-run and table tools behind ``panto-doe simulate`` and ``analyze``.
 
 ``simulate`` runs the model once and writes ``timeseries.csv``, ``metrics.json`` and a
-contact-force figure; ``analyze`` and ``discrepancy`` hand over to the DOE analysis and the
-discrepancy workflow.
+contact-force figure; ``analyze`` hands over to the DOE analysis.
 """
 
 from __future__ import annotations
@@ -13,15 +12,19 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from panto_doe.errors import InputError
-from panto_doe.io import atomic_write_text, output_folder
-from panto_doe.resources import resolve_experiment
+from panto_doe.io import atomic_write_text, output_folder, timeseries_csv
+from panto_doe.resources import DEFAULT_PARAMETER_SET
 
 if TYPE_CHECKING:
     from panto_doe.model.run import RunConditions
+    from panto_doe.model.simulate import SimulationResult
 
 TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
-DEFAULT_PARAMETER_SET = "larsson_drugge_table1"
+#: ``simulate``'s figure choices → the files written (``contact_force.<format>``). PNG by
+#: default: the SVG holds the same picture and about doubles the cost of writing it (0.15 s
+#: CPU beside the PNG's 0.18 s at 12 spans, measured).
+FIGURE_FORMATS = {"png": ("png",), "svg": ("svg",), "both": ("png", "svg"), "none": ()}
 
 
 def parse_assignments(assignments: Sequence[str], option: str = "--set") -> dict[str, float]:
@@ -76,6 +79,7 @@ def _run_conditions(
     time_step_s: float | None,
 ) -> RunConditions:
     """The run conditions of ``simulate`` by the model's rules; errors name the option."""
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
     from panto_doe.model import RunConditions
 
     given = {"n_spans": n_spans, "eval_spans": eval_spans, "time_step_s": time_step_s}
@@ -103,6 +107,7 @@ def simulate(
     n_spans: int | None = None,
     eval_spans: Sequence[int] | None = None,
     time_step_s: float | None = None,
+    figure: str = "png",
 ) -> Path:
     """Run the model once; write ``timeseries.csv``, ``metrics.json`` and the figure.
 
@@ -118,6 +123,8 @@ def simulate(
         Dotted parameter path → value.
     n_spans, eval_spans, time_step_s : optional
         Run conditions; the model's defaults when None.
+    figure : {"png", "svg", "both", "none"}
+        The contact-force figure's formats (:data:`FIGURE_FORMATS`); "none" writes none.
 
     Returns
     -------
@@ -128,25 +135,51 @@ def simulate(
         raise InputError(
             "speed out of range", field="--speed", value=speed_kmh, allowed="0 < v ≤ 600 km/h"
         )
+    if figure not in FIGURE_FORMATS:
+        raise InputError(
+            "unknown figure format",
+            field="--figure",
+            value=figure,
+            allowed=", ".join(FIGURE_FORMATS),
+        )
     run = _run_conditions(speed_kmh, n_spans, eval_spans, time_step_s)
     folder = output_folder(out)
+    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds),
+    # the report matplotlib
     from panto_doe.model import load_parameter_set
     from panto_doe.model import simulate as simulate_model
-    from panto_doe.report.figures import contact_force_figure, save_figure
 
     parameters = load_parameter_set(parameter_set).with_overrides(dict(overrides or {}))
     result = simulate_model(parameters, run)
     span = parameters.catenary.span_length_m
-    window = (run.eval_spans[0] * span, run.eval_spans[1] * span)
-    atomic_write_text(folder / TIMESERIES_FILE, result.timeseries.to_csv(index=False))
-    atomic_write_text(folder / METRICS_FILE, json.dumps(result.metrics, indent=2) + "\n")
-    figure = contact_force_figure(result.timeseries, result.metrics, window)
-    save_figure(figure, folder, "contact_force")
+    write_run(folder, result)
+    if FIGURE_FORMATS[figure]:
+        window = (run.eval_spans[0] * span, run.eval_spans[1] * span)
+        write_run_figure(folder, result, window, FIGURE_FORMATS[figure])
     return folder
+
+
+def write_run(folder: Path, result: SimulationResult) -> None:
+    """Write the time series (once, as CSV: :func:`panto_doe.io.timeseries_csv`) and the
+    metrics of one run into ``folder``."""
+    atomic_write_text(folder / TIMESERIES_FILE, timeseries_csv(result.timeseries))
+    atomic_write_text(folder / METRICS_FILE, json.dumps(result.metrics, indent=2) + "\n")
+
+
+def write_run_figure(
+    folder: Path, result: SimulationResult, window_m: tuple[float, float], formats: Sequence[str]
+) -> None:
+    """Write the contact-force figure of one run (evaluation window ``window_m`` shaded)."""
+    # deferred: the report's figures load matplotlib (~0.4 s CPU), not needed without a figure
+    from panto_doe.report.figures import contact_force_figure, save_figure
+
+    figure = contact_force_figure(result.timeseries, result.metrics, window_m)
+    save_figure(figure, folder, "contact_force", formats)
 
 
 def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: str | Path) -> Path:
     """Analyse any design table (see :func:`panto_doe.doe.analysis.analyze_table`)."""
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis import analyze_table
 
     table = Path(table_csv)
@@ -156,13 +189,3 @@ def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: s
         raise InputError("file not found", file=str(table), allowed="an existing CSV file")
     analyze_table(table, list(factors), response, output_folder(out))
     return Path(out)
-
-
-def discrepancy(experiment_yaml: str | Path, out: str | Path) -> dict:
-    """Run the discrepancy workflow (see :func:`panto_doe.discrepancy.run_discrepancy`) on an
-    experiment file or a shipped example's name (``free_decay_friction``); return its summary
-    (``verdict``, ``named_effect``, ``gap_before``, ``gap_after``, …)."""
-    from panto_doe.discrepancy import run_discrepancy
-
-    experiment = resolve_experiment(experiment_yaml)
-    return run_discrepancy(experiment, output_folder(out))
