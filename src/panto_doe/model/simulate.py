@@ -32,7 +32,7 @@ from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
 
 #: Fewest system coordinates (ODE2 + algebraic) solved with Exudyn's sparse linear solver:
-#: one WBL88 on the lumped line (44 + 45) solves 2-6 % faster sparse than dense, two 1.3x and
+#: one WBL88 on the lumped line (44 + 45) solves 2-8 % faster sparse than dense, two 1.3x and
 #: three 1.7x faster (benchmarks/bench_model.py lever ``sparse``, benchmarks/bench_scale.py
 #: with and without ``--dense``); smaller systems were not measured and stay dense.
 SPARSE_FROM_COORDINATES = 89
