@@ -31,7 +31,7 @@ def design() -> DesignTable:
 @pytest.fixture(scope="module")
 def table3_values(design: DesignTable) -> np.ndarray:
     loaded, _ = validate(REFERENCE_NAME)
-    runs = run_inputs(loaded, design)  # shipped values, seed's 12 spans, the study's step
+    runs = run_inputs(loaded, design)  # shipped values, seed's 12 spans, the default step
     table = run_batch(evaluate, runs, workers=2, timeout_s=300.0, progress=False)
     assert (table["status"] == "ok").all(), table.loc[table["status"] != "ok", "error"].tolist()
     values = table[TABLE3_RESPONSE].to_numpy(float)
