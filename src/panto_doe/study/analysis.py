@@ -89,6 +89,7 @@ def _factorial(
 
 
 def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis.factorial import dumps_strict
     from panto_doe.doe.plots import PlotLabels, contour_plot, residual_plots
     from panto_doe.study.optimize import surfaces_of, write_ridge
@@ -184,6 +185,7 @@ def analyse(
                 allowed="analysis models and pooling that fit the design",
             ) from None
     if "response_surface" in models and not problems:
+        # deferred: study.optimize loads doe.analysis (statsmodels, scipy.stats: ~1.5 s CPU)
         from panto_doe.study.optimize import write_desirability
 
         write_desirability(loaded, runs, out_dir)

@@ -50,6 +50,7 @@ def surfaces_of(loaded: LoadedStudy, runs: pd.DataFrame, responses: list[str]) -
 def write_desirability(loaded: LoadedStudy, runs: pd.DataFrame, out_dir: Path) -> Path | None:
     """``desirability.json``: the optimum of the study's ``analysis.optimize`` goals (None
     when the study has no such block)."""
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis.factorial import dumps_strict
 
     optimize = loaded.study.analysis.optimize

@@ -165,6 +165,7 @@ def _agreement(runs: pd.DataFrame, a: str, b: str) -> dict[str, float]:
 def compare_two(a: StudyResults, b: StudyResults, out: Path) -> dict[str, Any]:
     """Write the side-by-side tables and ``side_by_side.json`` of ``a`` and ``b`` into
     ``out``; return the summary (per common response: its differences)."""
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis.factorial import dumps_strict
 
     common = [r for r in a.responses if r in b.responses]
@@ -204,6 +205,7 @@ def compare_two(a: StudyResults, b: StudyResults, out: Path) -> dict[str, Any]:
 
 def about(s: StudyResults) -> dict[str, Any]:
     """The key facts of one study for the comparison's first table and key numbers."""
+    # deferred: the report modules load matplotlib (~0.8 s CPU)
     from panto_doe.report import key_results
 
     study = s.lock["study"]
@@ -229,6 +231,7 @@ def compare(folders: dict[str, Path], out: Path) -> dict[str, Any]:
     -------
     ``{"side_by_side": ..., "table3": ...}`` with the summary of what was compared.
     """
+    # deferred: the report modules load matplotlib (~0.8 s CPU)
     from panto_doe.report.comparison import comparison_sections
     from panto_doe.report.page import write_page
     from panto_doe.report.reference import REFERENCE_NAME

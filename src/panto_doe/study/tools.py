@@ -191,6 +191,7 @@ def analyze(table_csv: str | Path, factors: Sequence[str], response: str, out: s
         raise InputError("file not found", file=str(table), allowed="an existing CSV file")
     folder = output_folder(out)
     analyze_table(table, list(factors), response, folder, response_unit=response_unit(response))
+    # deferred: the report modules load matplotlib (~0.8 s CPU)
     from panto_doe.report.table_report import build_table_report
 
     build_table_report(Path(folder), table, response)
