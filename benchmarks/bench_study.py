@@ -20,8 +20,8 @@ Usage::
     python benchmarks/bench_study.py --study quick_check --repeats 2
     python benchmarks/bench_study.py --baseline /tmp/old               # beside an older tree
 
-``--baseline`` takes a tree exported from an earlier commit (``git archive COMMIT src |
-tar -x -C /tmp/old``).
+``--baseline`` takes a tree exported from an earlier commit (``git archive COMMIT src studies |
+tar -x -C /tmp/old``); a study given by name is then read from that tree's ``studies/``.
 """
 
 from __future__ import annotations
@@ -89,6 +89,10 @@ def measure(study: str, workers: int, src: str | None) -> dict[str, float]:
     env = dict(os.environ)
     if src is not None:
         env["PYTHONPATH"] = os.pathsep.join([str(Path(src, "src")), env.get("PYTHONPATH", "")])
+        # A study named by the baseline tree is its own file: by name, the package's
+        # resources would give today's file (its settings, e.g. the default step, differ).
+        own = Path(src, "studies", f"{study}.yaml")
+        study = str(own) if own.is_file() else study
     before = os.times()
     with tempfile.TemporaryDirectory() as folder:
         out, report = Path(folder) / "out", Path(folder) / "timings.json"
