@@ -8,6 +8,14 @@ workflow's decision part (``diagnose``).
 
     python scripts/driven_scores.py --seeds 10 --method inverse_dynamics \
         --out data/experiments/discrepancy_scores/driven_inverse_dynamics.csv
+    python scripts/driven_scores.py --seeds 10 --method output_error --fs 50 \
+        --out data/experiments/discrepancy_scores/driven_output_error_50Hz.csv
+
+``--fs`` is the sampling rate of the records: the default 500 Hz gives ≈ 62 samples per
+period at the motion's 99 % bandwidth (driven.samples_per_period, measured on seeds 5000
+and 6000), 50 Hz ≈ 6, as coarse as the Silverbox record (README). The generator
+integrates each record on its own, so only the sampling changes (and with it the number of
+samples: 20 s at 50 Hz is 1000).
 
 Cells: the seven library effects (magnitudes drawn per seed, ranges below) and controls.
 Pass: a single is the hidden effect named with verdict ``explained``; a control is
@@ -79,9 +87,11 @@ def hidden(effect: str, rng: np.random.Generator) -> dict[str, float]:
     raise KeyError(effect)
 
 
-def run_case(args: tuple[str, int, str]) -> dict:
-    effect, seed, method = args
+def run_case(args: tuple[str, int, str, float]) -> dict:
+    """Generate one record, diagnose it and judge the outcome against the hidden truth."""
+    effect, seed, method, fs_hz = args
     from panto_doe.discrepancy import load_experiment
+    from panto_doe.discrepancy.driven import samples_per_period
     from panto_doe.discrepancy.workflow import diagnose
 
     rng = np.random.default_rng(seed)
@@ -89,7 +99,7 @@ def run_case(args: tuple[str, int, str]) -> dict:
     sys_ = TrueSystem(**{**BASE, **truth})
     u = multisine(rng, 0.5, 15.0, FORCE_RMS_N)
     t0 = time.perf_counter()
-    rec = generate(sys_, u, DURATION_S, FS_HZ, rng, FORCE_NOISE, POSITION_NOISE, BIAS, DRIFT)
+    rec = generate(sys_, u, DURATION_S, fs_hz, rng, FORCE_NOISE, POSITION_NOISE, BIAS, DRIFT)
     with tempfile.TemporaryDirectory() as tmp:
         csv_path = Path(tmp) / "drive.csv"
         pd.DataFrame({"time_s": rec.t, "force_N": rec.u, "position_m": rec.x}).to_csv(
@@ -113,6 +123,8 @@ def run_case(args: tuple[str, int, str]) -> dict:
     fitted = chosen.result.values if chosen else {}
     return {
         "method": method,
+        "fs_hz": fs_hz,
+        "samples_per_period": round(samples_per_period(rec.x, 1.0 / fs_hz), 1),
         "hidden": effect,
         "seed": seed,
         "verdict": outcome.verdict,
@@ -137,11 +149,17 @@ def run_case(args: tuple[str, int, str]) -> dict:
 def table(rows: list[dict]) -> str:
     """The score table: correct / cases per cell."""
     df = pd.DataFrame(rows)
-    lines = ["| method | hidden | correct | named (wrong or verdict) |", "|---|---|---|---|"]
-    for (method, effect), g in df.groupby(["method", "hidden"], sort=False):
+    if "fs_hz" not in df:  # tables written before --fs existed: the default sampling
+        df["fs_hz"] = FS_HZ
+    lines = [
+        "| method | fs [Hz] | hidden | correct | named (wrong or verdict) |",
+        "|---|---|---|---|---|",
+    ]
+    for (method, fs, effect), g in df.groupby(["method", "fs_hz", "hidden"], sort=False):
         wrong = g[g["correct"] == 0]
         what = ", ".join(f"{r.seed}: {r.verdict} {r.named or r.best}" for r in wrong.itertuples())
-        lines.append(f"| {method} | {effect} | {int(g['correct'].sum())}/{len(g)} | {what} |")
+        cell = f"| {method} | {float(fs):g} | {effect} |"
+        lines.append(f"{cell} {int(g['correct'].sum())}/{len(g)} | {what} |")
     return "\n".join(lines)
 
 
@@ -150,6 +168,7 @@ def main(argv=None) -> int:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--controls", type=int, default=20)
     ap.add_argument("--method", default="inverse_dynamics")
+    ap.add_argument("--fs", type=float, default=FS_HZ, help="sampling rate of the records [Hz]")
     ap.add_argument("--effects", default=",".join(EFFECTS))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=None)
@@ -162,11 +181,11 @@ def main(argv=None) -> int:
         print(table(rows))
         return 0
     cases = [
-        (e, 5000 + 100 * i + s, args.method)
+        (e, 5000 + 100 * i + s, args.method, args.fs)
         for i, e in enumerate(args.effects.split(","))
         for s in range(args.seeds)
     ]
-    cases += [("control", 6000 + s, args.method) for s in range(args.controls)]
+    cases += [("control", 6000 + s, args.method, args.fs) for s in range(args.controls)]
     rows = []
     with ProcessPoolExecutor(args.workers) as pool:
         for row in pool.map(run_case, cases):

@@ -186,6 +186,27 @@ def write_experiment(scenario: Scenario, csv_folder: Path, yaml_folder: Path, st
 
 LINE_SPEEDS_KMH = (200.0, 250.0)
 LINE_CONDITIONS = {"n_spans": 3, "eval_spans": [1, 3]}
+#: The base model every synthetic line test declares (the lumped line of seed Table 1).
+LINE_BASE_SET = "larsson_drugge_table1"
+
+
+@dataclass(frozen=True)
+class LineSource:
+    """The line a synthetic line test is generated on: ``parameter_set`` (the truth before
+    the hidden effects) over ``n_spans`` spans; the analysis reads the spans of
+    :data:`LINE_CONDITIONS` from the record."""
+
+    parameter_set: str = LINE_BASE_SET
+    n_spans: int = LINE_CONDITIONS["n_spans"]
+
+
+#: The lumped line itself (analysed by the model that made it).
+LUMPED_LINE = LineSource()
+#: The FE catenary of the EN 50318:2002 reference set under the same pantograph
+#: (``larsson_drugge_table1_fe``). Both wires are anchored at the line ends, so one span
+#: more than the analysed window (60–180 m) is run: that window then lies between interior
+#: supports and ends a span short of the far anchor.
+FE_LINE = LineSource("larsson_drugge_table1_fe", 4)
 
 
 def write_line_experiment(
@@ -195,17 +216,19 @@ def write_line_experiment(
     yaml_folder: Path,
     stem: str,
     speeds_kmh: tuple[float, ...] = LINE_SPEEDS_KMH,
+    line: LineSource = LUMPED_LINE,
 ) -> Path:
     """Line test with hidden effects: full model runs (one per speed) plus sensor noise.
 
-    Truth: ``larsson_drugge_table1`` with each hidden effect's parameter drawn uniformly in
+    Truth: ``line.parameter_set`` with each hidden effect's parameter drawn uniformly in
     its physical range (at least 25 % away from the base value); noise as for the rig
-    (white 0.3 %, bias and drift within ±0.5 % of each channel's range).
+    (white 0.3 %, bias and drift within ±0.5 % of each channel's range). The experiment
+    file declares :data:`LINE_BASE_SET` as the base model whatever the line.
     """
     from panto_doe.model import RunConditions, load_parameter_set, simulate
 
     rng = np.random.default_rng(seed)
-    base = load_parameter_set("larsson_drugge_table1")
+    base = load_parameter_set(line.parameter_set)
     flat = base.to_dict()
     truth: dict[str, float] = {}
     for name in effects:
@@ -222,7 +245,7 @@ def write_line_experiment(
     for speed in speeds_kmh:
         rc = RunConditions(
             speed_kmh=speed,
-            n_spans=LINE_CONDITIONS["n_spans"],
+            n_spans=line.n_spans,
             eval_spans=tuple(LINE_CONDITIONS["eval_spans"]),
             output_period_s=0.002,
         )
@@ -245,7 +268,7 @@ def write_line_experiment(
         runs.append({"data": os.path.relpath(csv_folder / name, yaml_folder), "speed_kmh": speed})
     exp = {
         "kind": "line_test",
-        "model": {"parameter_set": "larsson_drugge_table1", "overrides": {}},
+        "model": {"parameter_set": LINE_BASE_SET, "overrides": {}},
         "runs": runs,
         "conditions": LINE_CONDITIONS,
         "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
@@ -256,7 +279,7 @@ def write_line_experiment(
         "values": truth,
         "noise": noise_info,
         "seed": seed,
-        "generator": "panto_doe.model.simulate (full model)",
+        "generator": f"panto_doe.model.simulate (full model) on {line.parameter_set}",
     }
     atomic_write_text(csv_folder / f"{stem}.truth.yaml", yaml.safe_dump(hidden, sort_keys=False))
     return yaml_folder / f"{stem}.yaml"
