@@ -13,7 +13,12 @@ import yaml
 from panto_doe.cli import EXIT_BAD_INPUT, main
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.driven import InverseDynamics, gaussian, simulate
-from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+from panto_doe.discrepancy.driven_generator import (
+    TrueSystem,
+    generate,
+    multisine,
+    simulate_exact,
+)
 from panto_doe.discrepancy.workflow import diagnose, run_discrepancy
 from panto_doe.errors import InputError
 
@@ -92,6 +97,22 @@ def test_generator_sticks_exactly() -> None:
     moving = generate(TrueSystem(1.0, 0.0, 5.0, friction_N=0.5), u, 2.0, 500.0, rng, 0, 0)
     assert np.ptp(moving.x_true) > 0 and 0 < moving.info["stuck_share"] < 1
     assert t.size == rec.t.size
+
+
+def test_generator_sampling_does_not_change_the_motion() -> None:
+    """A coarse record is the fine one at its samples: the generator integrates on its own
+    steps, so slip phases shorter than a sample interval (which ended between two output
+    samples and once stopped the coarse score table) must leave no trace in the sampling.
+    Tolerance 1e-6 of the travel: DOP853 at rtol 1e-9, atol 1e-12 m, interpolated linearly
+    between its own points at the sticking events (measured difference: 0 at shared steps)."""
+    sys_ = TrueSystem(2.0, 2000.0, 20.0, friction_N=2.0)
+    u = multisine(np.random.default_rng(6001), 0.5, 15.0, 50.0)
+    fine = np.arange(10000) * 0.002
+    x_fine, stuck_fine = simulate_exact(sys_, u, fine)
+    x_coarse, stuck_coarse = simulate_exact(sys_, u, fine[::10])
+    assert 0 < stuck_coarse < 1
+    assert np.max(np.abs(x_coarse - x_fine[::10])) < 1e-6 * np.ptp(x_fine)
+    assert stuck_coarse == pytest.approx(stuck_fine, abs=1e-6)
 
 
 class _Sampled:

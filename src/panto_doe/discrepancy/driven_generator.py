@@ -133,8 +133,9 @@ def simulate_exact(sys_: TrueSystem, u: Multisine, t_out: np.ndarray, rtol: floa
             atol=1e-12,
             max_step=max_step,
         )
-        times.extend(sol.t.tolist())
-        xs.extend(sol.y[0].tolist())
+        if len(sol.t):  # empty (a list) when the phase ends before the next output sample
+            times.extend(sol.t.tolist())
+            xs.extend(sol.y[0].tolist())
         if sol.status == 1 and sol.t_events[0].size:
             t = float(sol.t_events[0][0])
             state = np.array([sol.y_events[0][0][0], 0.0])
