@@ -11,11 +11,19 @@ panto_doe.discrepancy.synthetic). Prints the table; ``--csv`` writes one row per
 Line tests (``--kinds line_test``): data from the full Exudyn pantograph model at 200 and
 250 km/h over 3 spans (synthetic.write_line_experiment), the line-test library's effects
 (``--labels`` to choose) and white-noise controls; each case costs a few minutes of CPU.
+FE-line negative controls (group ``fe_control``): the same pantograph on the FE catenary
+(synthetic.FE_LINE) with a hidden head-suspension change (``fe_head_friction``,
+``fe_stiffness``) or none (``fe_none``), analysed with the lumped base model; passed when
+the verdict is ``unexplained`` and the residual is span-structured
+(line_problem.span_structure) — the catenary's model form dominates, no library effect
+explains it.
 
     /work/venv/bin/python scripts/discrepancy_scores.py            # full table (~20 min)
     /work/venv/bin/python scripts/discrepancy_scores.py --seeds 2 --kinds free_decay
     /work/venv/bin/python scripts/discrepancy_scores.py --kinds line_test --seeds 3 \
         --groups single control --labels aero_uplift head_friction white
+    /work/venv/bin/python scripts/discrepancy_scores.py --kinds line_test --seeds 10 \
+        --groups fe_control
 """
 
 from __future__ import annotations
@@ -31,8 +39,11 @@ import pandas as pd
 
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import load_experiment
+from panto_doe.discrepancy.line_problem import outcome_structure
 from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
+    FE_LINE,
+    LUMPED_LINE,
     OUT_OF_LIBRARY,
     Scenario,
     write_experiment,
@@ -68,6 +79,8 @@ LINE_PAIRS = [
 #: mm/s are far below the force noise): expected verdict nothing_missing, a free decay
 #: is the measurement that shows them.
 NOT_IDENTIFIABLE = {"force_displacement": ("viscous_damping", "quadratic_damping")}
+#: Hidden pantograph effects of the FE-line negative controls (line-library names; none).
+FE_HIDDEN = ((), ("head_friction",), ("stiffness",))
 
 
 def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
@@ -83,6 +96,10 @@ def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
     for s in range(n_seeds):
         a, b = LINE_PAIRS[s % len(LINE_PAIRS)]
         out.append(("pair", f"{a}+{b}", Scenario("line_test", (a, b), seed=3800 + s)))
+    for i, hidden in enumerate(FE_HIDDEN):
+        for s in range(n_seeds):
+            sc = Scenario("line_test", hidden, seed=4000 + 100 * i + s, fe_line=True)
+            out.append(("fe_control", f"fe_{'+'.join(hidden) or 'none'}", sc))
     return out
 
 
@@ -122,7 +139,10 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
     """Run one case and judge it against its hidden truth."""
     stem = f"{scenario.kind}_{group}_{label}_{scenario.seed}".replace("+", "_")
     if scenario.kind == "line_test":
-        path = write_line_experiment(scenario.effects, scenario.seed, folder, folder, stem)
+        line = FE_LINE if scenario.fe_line else LUMPED_LINE
+        path = write_line_experiment(
+            scenario.effects, scenario.seed, folder, folder, stem, line=line
+        )
     else:
         path = write_experiment(scenario, folder, folder, stem)
     exp = load_experiment(path)
@@ -134,6 +154,9 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
     after = chosen.result if chosen else outcome.null
     shrink = 1.0 - gap_after / max(outcome.gap_before, 1e-300)
     raw_shrink = 1.0 - raw_nrmse(case.problem, after) / raw_nrmse(case.problem, outcome.null)
+    structure = (
+        outcome_structure(exp, case.problem, outcome) if scenario.kind == "line_test" else None
+    )
     if group == "single" and label in NOT_IDENTIFIABLE.get(scenario.kind, ()):
         ok = outcome.verdict == "nothing_missing"
     elif group == "single":
@@ -143,6 +166,8 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         ok = named == label and (shrink >= 0.8 or resolved)
     elif group == "control":
         ok = outcome.verdict == "nothing_missing"
+    elif group == "fe_control":
+        ok = outcome.verdict == "unexplained" and structure.structured
     elif group == "pair":
         ok = named is not None and set(named.split("+")) == set(label.split("+"))
     else:
@@ -159,6 +184,8 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         "best": best.name if best else None,
         "best_delta_bic": best.delta_bic if best else np.nan,
         "closure": outcome.systematic_closure,
+        "span_p": structure.p_value if structure else np.nan,
+        "span_share": structure.share if structure else np.nan,
         "gap_before": outcome.gap_before,
         "gap_after": gap_after,
         "shrink": shrink,
@@ -254,7 +281,7 @@ def print_table(table: pd.DataFrame) -> None:
     """Print the per-label summary and the success share per kind and group."""
     pd.set_option("display.width", 200)
     pd.set_option("display.max_colwidth", 60)
-    groups = ["single", "control", "pair", "out_of_library"]
+    groups = ["single", "control", "pair", "out_of_library", "fe_control"]
     kinds = list(dict.fromkeys(table["kind"]))  # as they come; merged files keep their order
     table = table.sort_values(
         ["kind", "group"],

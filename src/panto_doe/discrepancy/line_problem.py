@@ -13,10 +13,18 @@ nearly the answer) and stops as soon as a step changes the cost by less than ``L
 
 Fingerprints: mean total force against v² (aerodynamic uplift), σ against speed, and the
 amplitude of the residual at the span and dropper wavelengths.
+
+Residual structure (:func:`span_structure`): a line repeats every span, so a model error of
+the line (the catenary's model form, not a pantograph effect) leaves a residual periodic in
+the span — power at the harmonics k·v/L of the span-passing frequency. The test sums the
+periodogram of the residual at those harmonics in 0–:data:`SPAN_BAND_HZ` against the
+white-noise level; an ``unexplained`` line test says when that power is far beyond noise
+(:func:`review_line_outcome`).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -24,6 +32,7 @@ import numpy as np
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fitting import Problem
+from panto_doe.discrepancy.search import SearchOutcome
 from panto_doe.errors import InputError
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 
@@ -38,6 +47,13 @@ LINE_TOL = 1e-5
 AERO_PATH = "frame.aero_uplift_coefficient_N_per_kmh2"
 #: Positions within this fraction of a span of a span boundary count as on it.
 SPAN_TOLERANCE = 0.02
+#: Span harmonics are tested up to this frequency: the 0–20 Hz band of the contact force
+#: that EN 50318 evaluates (the FE line's statistics, README), where a catenary's model form
+#: shows (span and dropper passing); above it lie the strips' own modes.
+SPAN_BAND_HZ = 20.0
+#: False-alarm probability of the span-structure test on a white residual: it is one test a
+#: record, and it names the catenary's model form as the suspect, so only strong evidence.
+SPAN_STRUCTURE_P = 1e-3
 
 
 def spans_of_record(position_m: np.ndarray, span_m: float) -> dict[str, object]:
@@ -234,3 +250,100 @@ def line_case(exp: Experiment):
         n_pair_finalists=2,
         tol=LINE_TOL,
     )
+
+
+@dataclass(frozen=True)
+class SpanStructure:
+    """How much of a line-test residual is periodic in the span (:func:`span_structure`).
+
+    Attributes
+    ----------
+    p_value : float
+        Probability of at least this much power at the span harmonics if the residual were
+        white at the estimated noise level.
+    share : float
+        Variance at the span harmonics over the residual's variance above the noise (≤ 1).
+    peak_amplitude_N, peak_wavelength_m, peak_speed_kmh : float
+        The largest harmonic: its amplitude, wavelength L/k and the run it is in.
+    """
+
+    p_value: float
+    share: float
+    peak_amplitude_N: float
+    peak_wavelength_m: float
+    peak_speed_kmh: float
+
+    @property
+    def structured(self) -> bool:
+        """Power at the span harmonics beyond white noise at :data:`SPAN_STRUCTURE_P`."""
+        return self.p_value < SPAN_STRUCTURE_P
+
+
+def span_structure(
+    problem: Problem, residual: np.ndarray, speeds_kmh: list[float]
+) -> SpanStructure:
+    """Test a residual (channels ``2 i + strip`` of run i) for power at k·v/L, 0–20 Hz.
+
+    Per channel, a_k = mean(r e^{−2πi k x / L}) (x = v t, r less its mean); for white noise
+    of level σ, n|a_k|²/σ² is exponential with mean 1 (independent over k and channels: the
+    window is whole spans), so their sum S over all K tested harmonics is Gamma(K, 1) and
+    ``p = Q(K, S)``. A harmonic carries the variance 2|a_k|².
+    """
+    from scipy.special import gammaincc
+
+    span = problem.base["catenary.span_length_m"]
+    stat, dof, periodic, excess = 0.0, 0, 0.0, 0.0
+    peak = (0.0, float("nan"), float("nan"))
+    for c, sigma in zip(np.unique(problem.channel), problem.sigma, strict=True):
+        idx = problem.channel == c
+        speed = speeds_kmh[int(c) // 2]
+        x = problem.t[idx] * speed / 3.6
+        r = residual[idx] - residual[idx].mean()
+        k = np.arange(1, int(SPAN_BAND_HZ * span / (speed / 3.6)) + 1)
+        a = np.exp(-2j * np.pi * np.outer(k, x) / span) @ r / r.size
+        power = np.abs(a) ** 2
+        stat += r.size * float(power.sum()) / sigma**2
+        dof += k.size
+        periodic += 2.0 * float(power.sum()) * r.size
+        excess += max(float(np.sum(r**2)) - r.size * sigma**2, 0.0)
+        j = int(np.argmax(power))
+        if 2.0 * np.sqrt(power[j]) > peak[0]:
+            peak = (2.0 * float(np.sqrt(power[j])), span / float(k[j]), speed)
+    return SpanStructure(
+        float(gammaincc(dof, stat)),
+        min(periodic / excess, 1.0) if excess > 0 else 0.0,
+        *peak,
+    )
+
+
+def outcome_structure(exp: Experiment, problem: Problem, outcome: SearchOutcome) -> SpanStructure:
+    """Span structure of what the search leaves: the best candidate's residual (the null's
+    when there is none)."""
+    result = outcome.chosen.result if outcome.chosen else outcome.null
+    return span_structure(problem, result.residual, [run.speed_kmh for run in exp.runs])
+
+
+def review_line_outcome(exp: Experiment, problem: Problem, outcome: SearchOutcome) -> None:
+    """Say whether an ``unexplained`` line test's residual is periodic in the span (in place).
+
+    A line-periodic residual that no library effect removes points at the line model (the
+    catenary's model form, its stiffness and dropper pattern), not at a missing pantograph
+    effect; the note gives the test's numbers either way.
+    """
+    if outcome.verdict != "unexplained":
+        return
+    s = outcome_structure(exp, problem, outcome)
+    numbers = (
+        f"{s.share:.0%} of the variance above noise lies at harmonics of the span-passing "
+        f"frequency v/L in 0–{SPAN_BAND_HZ:g} Hz (p = {s.p_value:.1e} for a white residual; "
+        f"largest {s.peak_amplitude_N:.3g} N at wavelength {s.peak_wavelength_m:.3g} m, "
+        f"{s.peak_speed_kmh:g} km/h)"
+    )
+    if s.structured:
+        outcome.notes.append(
+            f"the residual is structured, periodic along the line: {numbers} — a model "
+            "error of the line (catenary model form) that no pantograph effect of the "
+            "library explains"
+        )
+    else:
+        outcome.notes.append(f"no span-periodic structure beyond noise: {numbers}")

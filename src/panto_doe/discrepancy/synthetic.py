@@ -58,6 +58,8 @@ class Scenario:
     out_of_library: str | None = None
     coloured_noise: bool = False
     seed: int = 0
+    #: line tests only: generated on the FE line (:data:`FE_LINE`), not the lumped one
+    fe_line: bool = False
 
 
 def time_axis(kind: str) -> np.ndarray:

@@ -222,7 +222,7 @@ def _build_case(exp: Experiment) -> Case:
 def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
     """The decision part alone (no files): the case and the search outcome."""
     case = _build_case(exp)
-    return case, search(
+    outcome = search(
         case.problem,
         case.library,
         case.seeds_of,
@@ -232,6 +232,11 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
         n_pair_finalists=case.n_pair_finalists,
         tol=case.tol,
     )
+    if exp.kind == "line_test":
+        from panto_doe.discrepancy.line_problem import review_line_outcome
+
+        review_line_outcome(exp, case.problem, outcome)
+    return case, outcome
 
 
 def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> dict:
