@@ -13,6 +13,7 @@ held to the same tolerance for the same reasons.
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -20,12 +21,18 @@ import yaml
 
 from panto_doe.cli import EXIT_OK, main
 from panto_doe.discrepancy import load_experiment
+from panto_doe.discrepancy.fitting import Problem, fit
 from panto_doe.discrepancy.line_problem import (
+    SPAN_STRUCTURE_P,
+    STRIPS,
     aero_uplift_seed,
     line_fingerprint,
     line_problem,
+    outcome_structure,
+    span_structure,
     spans_of_record,
 )
+from panto_doe.discrepancy.synthetic import FE_LINE, LUMPED_LINE, write_line_experiment
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "data" / "experiments" / "line_test_aero_uplift.yaml"
@@ -100,3 +107,70 @@ def test_simulate_output_without_conditions_is_reproduced(tmp_path):
     # same model, same conditions, same sampling: the difference is exactly 0 (measured);
     # 1e-6 of the range only leaves room for the CSV round trip of another pandas version
     assert np.max(np.abs(problem.y - problem.predict({}))) < 1e-6 * np.ptp(problem.y)
+
+
+def _two_strip_problem(residual_of_x, rng, speed_kmh=200.0, sigma=1.0):
+    """Two channels over two 60 m spans at ``speed_kmh``, white noise σ plus a residual."""
+    t = np.arange(0.0, 120.0 / (speed_kmh / 3.6), 0.002)
+    x = t * speed_kmh / 3.6
+    r = np.concatenate([residual_of_x(x) + rng.normal(0, sigma, t.size) for _ in STRIPS])
+    problem = Problem(
+        "line_test",
+        {"catenary.span_length_m": 60.0},
+        np.tile(t, 2),
+        r,
+        np.repeat([0, 1], t.size),
+        lambda values: np.zeros(2 * t.size),
+        0.0,
+        0.0,
+        sigma=np.array([sigma, sigma]),
+    )
+    return problem, r
+
+
+def test_span_structure_false_alarm_rate_on_white_noise():
+    """White residuals: p is uniform, so p < 0.05 in about 10 of 200 records (binomial
+    standard deviation 3.1: 3-20 allowed) and p < SPAN_STRUCTURE_P (1e-3) in at most 2
+    (expected 0.2)."""
+    rng = np.random.default_rng(13)
+    p = np.array(
+        [
+            span_structure(*_two_strip_problem(np.zeros_like, rng), [200.0]).p_value
+            for _ in range(200)
+        ]
+    )
+    assert 3 <= np.sum(p < 0.05) <= 20
+    assert np.sum(p < SPAN_STRUCTURE_P) <= 2
+
+
+def test_span_structure_finds_span_harmonics_only():
+    """A 0.3 σ cosine at the third span harmonic (20 m) is structured and carries the
+    variance above noise; the same cosine at 24 m (5 cycles in the two spans: not a span
+    harmonic) is not."""
+    rng = np.random.default_rng(7)
+    periodic = span_structure(
+        *_two_strip_problem(lambda x: 0.3 * np.cos(2 * np.pi * x / 20.0), rng), [200.0]
+    )
+    assert periodic.structured
+    assert periodic.peak_wavelength_m == pytest.approx(20.0)
+    assert periodic.peak_amplitude_N == pytest.approx(0.3, rel=0.2)  # noise: σ√(2/n)/0.3 ≈ 8 %
+    assert periodic.share > 0.5
+    other = span_structure(
+        *_two_strip_problem(lambda x: 0.3 * np.cos(2 * np.pi * x / 24.0), rng), [200.0]
+    )
+    assert not other.structured
+
+
+@pytest.mark.parametrize(("line", "structured"), [(FE_LINE, True), (LUMPED_LINE, False)])
+def test_fe_line_leaves_a_span_periodic_residual_on_the_lumped_base(tmp_path, line, structured):
+    """The same pantograph on the FE catenary, analysed with the lumped base model (one run
+    at 200 km/h, no hidden effect): the base model's residual is periodic in the span far
+    beyond noise; on the lumped line it made itself, only noise and sensor error are left."""
+    path = write_line_experiment((), 4000, tmp_path, tmp_path, "line", (200.0,), line=line)
+    exp = load_experiment(path)
+    problem = line_problem(exp)
+    null = fit(problem, [], [{}])
+    s = outcome_structure(exp, problem, SimpleNamespace(chosen=None, null=null))
+    assert s.structured is structured
+    if structured:  # a harmonic of the catenary's model form, far above the noise level
+        assert s.peak_amplitude_N > 5 * problem.sigma.max()  # measured: 12.7 N, σ̂ 0.7 N
