@@ -163,6 +163,21 @@ def table(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def _cases(args: argparse.Namespace) -> list[tuple[str, int, str, float]]:
+    """Cases seed-major (every cell's first seed, then the second, ...; controls as many
+    seeds as they have, two a round at the defaults), so a run stopped early covers every
+    cell evenly."""
+    effects = args.effects.split(",")
+    per_round = max(1, round(args.controls / max(args.seeds, 1)))
+    cases = []
+    for s in range(max(args.seeds, -(-args.controls // per_round))):
+        if s < args.seeds:
+            cases += [(e, 5000 + 100 * i + s, args.method, args.fs) for i, e in enumerate(effects)]
+        controls = range(per_round * s, min(per_round * (s + 1), args.controls))
+        cases += [("control", 6000 + c, args.method, args.fs) for c in controls]
+    return cases
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=10)
@@ -172,6 +187,9 @@ def main(argv=None) -> int:
     ap.add_argument("--effects", default=",".join(EFFECTS))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument(
+        "--resume", action="store_true", help="keep the rows of --out, run only the cases missing"
+    )
     ap.add_argument("--merge", nargs="*", type=Path, default=None, help="print the table of CSVs")
     args = ap.parse_args(argv)
     if args.merge:
@@ -180,13 +198,13 @@ def main(argv=None) -> int:
             r["correct"] = int(r["correct"])
         print(table(rows))
         return 0
-    cases = [
-        (e, 5000 + 100 * i + s, args.method, args.fs)
-        for i, e in enumerate(args.effects.split(","))
-        for s in range(args.seeds)
-    ]
-    cases += [("control", 6000 + s, args.method, args.fs) for s in range(args.controls)]
-    rows = []
+    rows = (
+        []
+        if not args.resume
+        else list(pd.read_csv(args.out, keep_default_na=False).to_dict("records"))
+    )
+    done = {(r["hidden"], int(r["seed"])) for r in rows}
+    cases = [c for c in _cases(args) if c[:2] not in done]
     with ProcessPoolExecutor(args.workers) as pool:
         for row in pool.map(run_case, cases):
             rows.append(row)
