@@ -164,6 +164,13 @@ def line_problem(exp: Experiment) -> Problem:
     )
 
 
+def harmonics(r: np.ndarray, x: np.ndarray, wavelengths_m: np.ndarray) -> np.ndarray:
+    """Complex amplitudes a = mean((r − r̄) e^{−2πi x/λ}) of a residual along the line at
+    each wavelength λ (a cosine of amplitude A there gives |a| = A/2)."""
+    phase = np.exp(-2j * np.pi * np.outer(1.0 / np.asarray(wavelengths_m), x))
+    return phase @ (r - r.mean()) / r.size
+
+
 def line_fingerprint(
     exp: Experiment, problem: Problem, residual: np.ndarray | None = None
 ) -> dict[str, float]:
@@ -188,11 +195,9 @@ def line_fingerprint(
         if residual is not None:
             r = residual[problem.channel == 2 * i]
             x = problem.t[problem.channel == 2 * i] * run.speed_kmh / 3.6
-            for name, wavelength in (("span", span), ("dropper", dropper)):
-                phase = np.exp(-2j * np.pi * x / wavelength)
-                out[f"residual_{name}_amplitude_N@{run.speed_kmh:g}"] = float(
-                    2 * np.abs(np.mean((r - r.mean()) * phase))
-                )
+            a = harmonics(r, x, np.array([span, dropper]))
+            for name, amplitude in zip(("span", "dropper"), 2 * np.abs(a), strict=True):
+                out[f"residual_{name}_amplitude_N@{run.speed_kmh:g}"] = float(amplitude)
     if len(speeds) >= 2:
         v2 = np.array(speeds) ** 2
         out["mean_total_slope_N_per_kmh2"] = float(np.polyfit(v2, means, 1)[0])
@@ -298,14 +303,13 @@ def span_structure(
         idx = problem.channel == c
         speed = speeds_kmh[int(c) // 2]
         x = problem.t[idx] * speed / 3.6
-        r = residual[idx] - residual[idx].mean()
+        r = residual[idx]
         k = np.arange(1, int(SPAN_BAND_HZ * span / (speed / 3.6)) + 1)
-        a = np.exp(-2j * np.pi * np.outer(k, x) / span) @ r / r.size
-        power = np.abs(a) ** 2
+        power = np.abs(harmonics(r, x, span / k)) ** 2
         stat += r.size * float(power.sum()) / sigma**2
         dof += k.size
         periodic += 2.0 * float(power.sum()) * r.size
-        excess += max(float(np.sum(r**2)) - r.size * sigma**2, 0.0)
+        excess += max(float(np.sum((r - r.mean()) ** 2)) - r.size * sigma**2, 0.0)
         j = int(np.argmax(power))
         if 2.0 * np.sqrt(power[j]) > peak[0]:
             peak = (2.0 * float(np.sqrt(power[j])), span / float(k[j]), speed)
