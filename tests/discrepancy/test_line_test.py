@@ -32,7 +32,7 @@ from panto_doe.discrepancy.line_problem import (
     span_structure,
     spans_of_record,
 )
-from panto_doe.discrepancy.search import SearchOutcome
+from panto_doe.discrepancy.search import Candidate, SearchOutcome
 from panto_doe.discrepancy.synthetic import FE_LINE, LUMPED_LINE, write_line_experiment
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -166,17 +166,23 @@ def test_span_structure_finds_span_harmonics_only():
 def test_fe_line_leaves_a_span_periodic_residual_on_the_lumped_base(tmp_path, line, structured):
     """The same pantograph on the FE catenary, analysed with the lumped base model (one run
     at 200 km/h, no hidden effect): the base model's residual is periodic in the span far
-    beyond noise, and an unexplained verdict says so; on the lumped line it made itself only
-    noise and sensor error are left, and the note says there is no such structure."""
+    beyond noise, an unexplained verdict says so and a nothing_missing one is refused; on
+    the lumped line it made itself only noise and sensor error are left."""
     path = write_line_experiment((), 4000, tmp_path, tmp_path, "line", (200.0,), line=line)
     exp = load_experiment(path)
     problem = line_problem(exp)
     null = fit(problem, [], [{}])
-    outcome = SearchOutcome("unexplained", null, [], None, 0.0, 0.0)
-    s = outcome_structure(exp, problem, outcome)
+    unexplained = SearchOutcome("unexplained", null, [], None, 0.0, 0.0)
+    s = outcome_structure(exp, problem, unexplained)
     assert s.structured is structured
-    review_line_outcome(exp, problem, outcome)
-    (note,) = outcome.notes
+    review_line_outcome(exp, problem, unexplained)
+    (note,) = unexplained.notes
     assert note.startswith("the residual is structured" if structured else "no span-periodic")
     if structured:  # a harmonic of the catenary's model form, far above the noise level
         assert s.peak_amplitude_N > 5 * problem.sigma.max()  # measured: 12.7 N, σ̂ 0.7 N
+    # a candidate that did not pay (ΔBIC above the margin): the search said nothing_missing
+    weak = Candidate("head_friction", (), null, -5.0, 0.0, "parameter_drift")
+    quiet = SearchOutcome("nothing_missing", null, [weak], None, 0.0, None)
+    review_line_outcome(exp, problem, quiet)
+    assert quiet.verdict == ("unexplained" if structured else "nothing_missing")
+    assert (quiet.chosen is weak) is structured

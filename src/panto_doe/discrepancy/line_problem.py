@@ -32,7 +32,7 @@ import numpy as np
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fitting import Problem
-from panto_doe.discrepancy.search import SearchOutcome
+from panto_doe.discrepancy.search import SearchOutcome, noise_resolution, systematic
 from panto_doe.errors import InputError
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 
@@ -332,8 +332,14 @@ def review_line_outcome(exp: Experiment, problem: Problem, outcome: SearchOutcom
 
     A line-periodic residual that no library effect removes points at the line model (the
     catenary's model form, its stiffness and dropper pattern), not at a missing pantograph
-    effect; the note gives the test's numbers either way.
+    effect; the note gives the test's numbers either way. A ``nothing_missing`` whose
+    base-model residual is above the resolution of the noise estimate
+    (:func:`~panto_doe.discrepancy.search.noise_resolution`) and span-structured becomes
+    ``unexplained`` with the best candidate reported, not named: a residual far above its
+    noise that no candidate explains is not "nothing missing" (issue 13).
     """
+    if outcome.verdict == "nothing_missing":
+        _refuse_nothing_missing(exp, problem, outcome)
     if outcome.verdict != "unexplained":
         return
     s = outcome_structure(exp, problem, outcome)
@@ -351,3 +357,23 @@ def review_line_outcome(exp: Experiment, problem: Problem, outcome: SearchOutcom
         )
     else:
         outcome.notes.append(f"no span-periodic structure beyond noise: {numbers}")
+
+
+def _refuse_nothing_missing(exp: Experiment, problem: Problem, outcome: SearchOutcome) -> None:
+    """``nothing_missing`` → ``unexplained`` when the base model leaves a resolvable,
+    span-structured residual (see :func:`review_line_outcome`)."""
+    noise = float(np.sqrt(np.mean(problem.sigma**2)))
+    before = systematic(problem, outcome.null)
+    ranked = sorted(
+        (c for c in outcome.candidates if np.isfinite(c.delta_bic)), key=lambda c: c.delta_bic
+    )
+    floor = noise_resolution(problem.y.size) * noise
+    if before <= floor or not ranked or not outcome_structure(exp, problem, outcome).structured:
+        return
+    outcome.verdict = "unexplained"
+    outcome.chosen = ranked[0]
+    outcome.systematic_closure = 1.0 - systematic(problem, ranked[0].result) / before
+    outcome.notes.append(
+        f"not nothing_missing: the base model's residual is {before / noise:.1f} × the noise "
+        f"level (resolution {floor / noise:.2f} ×) and periodic in the span"
+    )
