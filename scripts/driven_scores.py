@@ -149,8 +149,8 @@ def run_case(args: tuple[str, int, str, float]) -> dict:
 def table(rows: list[dict]) -> str:
     """The score table: correct / cases per cell."""
     df = pd.DataFrame(rows)
-    if "fs_hz" not in df:  # tables written before --fs existed: the default sampling
-        df["fs_hz"] = FS_HZ
+    # rows written before --fs existed were sampled at the default rate
+    df["fs_hz"] = pd.to_numeric(df.get("fs_hz", FS_HZ)).fillna(FS_HZ)
     lines = [
         "| method | fs [Hz] | hidden | correct | named (wrong or verdict) |",
         "|---|---|---|---|---|",
