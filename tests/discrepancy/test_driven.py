@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from pathlib import Path
 
@@ -339,3 +340,34 @@ def test_output_error_friction_follows_exact_sticking() -> None:
         1e-4,
     )
     assert np.sqrt(np.mean((x - exact.x_true) ** 2)) < 0.01 * np.ptp(exact.x_true)
+
+
+def _score_table_case():
+    """``run_case`` of scripts/driven_scores.py: a case exactly as the score table runs it."""
+    path = Path(__file__).resolve().parents[2] / "scripts" / "driven_scores.py"
+    spec = importlib.util.spec_from_file_location("driven_scores", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.run_case
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("hidden", "seed"), [("friction", 5000), ("control", 6000)])
+def test_output_error_score_table_cases_at_500_hz(hidden: str, seed: int) -> None:
+    """Two cases of the output_error score table at 500 Hz (≈ 62 samples per period): the
+    hidden friction named alone, the control nothing_missing."""
+    row = _score_table_case()((hidden, seed, "output_error", 500.0))
+    assert row["correct"] == 1, row
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="at 6 samples per period output_error holds the force linear between samples: "
+    "with the true parameters that alone leaves 8.9 x the position noise "
+    "(scripts/driven_input_hold.py), which a stiffness and a damping change absorb",
+)
+def test_output_error_score_table_control_at_50_hz() -> None:
+    """The coarse control (≈ 6 samples per period) should be nothing_missing; it is not yet."""
+    row = _score_table_case()(("control", 6000, "output_error", 50.0))
+    assert row["verdict"] == "nothing_missing", row
