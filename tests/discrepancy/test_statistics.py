@@ -38,3 +38,18 @@ def test_envelope_tells_coulomb_from_viscous():
     assert fp["envelope"] == "exponential"
     assert fp["envelope_exponential_rate_per_s"] == pytest.approx(1.0, rel=0.05)
     assert fp["frequency_Hz"] == pytest.approx(5.0, rel=0.01)
+
+
+def test_sensor_nuisance_of_an_overflowing_residual_is_still_bounded():
+    """A diverging candidate (output_error from a far start) can leave a finite residual
+    whose square overflows: every edge of the bias/drift box then costs inf, and the
+    projection must still return a point of the box (it returned None and stopped the
+    output_error score table at 500 Hz, preload seed 5300)."""
+    from panto_doe.discrepancy.fitting import _box_lsq
+
+    tau = np.linspace(-0.5, 0.5, 50)
+    a = np.column_stack([np.ones_like(tau), tau])
+    bound = np.array([1.0, 0.5])
+    with np.errstate(over="ignore"):
+        coef = _box_lsq(a, np.full(tau.size, 1e200), bound)
+    assert coef is not None and np.all(np.abs(coef) <= bound)

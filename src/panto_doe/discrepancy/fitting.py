@@ -143,7 +143,7 @@ def _box_lsq(a: np.ndarray, r: np.ndarray, bound: np.ndarray) -> np.ndarray:
             rest = r - a[:, j] * c[j]
             c[o] = np.clip(a[:, o] @ rest / max(a[:, o] @ a[:, o], 1e-300), -bound[o], bound[o])
             cost = float(np.sum((r - a @ c) ** 2))
-            if cost < best_cost:
+            if best is None or cost < best_cost:  # an overflowing (inf) cost still answers
                 best, best_cost = c, cost
     return best
 
