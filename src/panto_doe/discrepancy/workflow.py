@@ -233,6 +233,7 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
         tol=case.tol,
     )
     if exp.kind == "line_test":
+        # deferred: line_problem imports workflow (the cycle issue 16 resolves)
         from panto_doe.discrepancy.line_problem import review_line_outcome
 
         review_line_outcome(exp, case.problem, outcome)
