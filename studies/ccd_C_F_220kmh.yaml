@@ -12,7 +12,6 @@ run:
   speed_kmh: 220
   n_spans: 12
   eval_spans: [5, 7]
-  time_step_s: 5.0e-4       # Table 2 corners lose contact: h = 1e-3 s is 6-8 % off there (data/model_assumptions.md)
 factors:
   - {name: C, path: head_suspension.viscous_damping_Ns_per_m, low: 1.0, high: 10.0, unit: Ns/m}
   - {name: F, path: head_suspension.friction_N, low: 0.1, high: 1.0, unit: N}
@@ -23,6 +22,15 @@ design:
 responses: [sum_std_N, total.stat_min_N]
 analysis:
   models: [response_surface]
+  # Both responses at once (Derringer-Suich desirability), limits set from the seed and the
+  # standard, not from the runs: sigma_front + sigma_rear from 0 N (a constant contact force,
+  # d = 1) to the largest of the seed's 16 Table 3 values (55 N, d = 0); F_m - 3 sigma from
+  # 0 N (the seed's contact-loss criterion, d = 0) to 40 N (top of EN 50318's F_m - 3 sigma
+  # range at 250 km/h, d = 1). Searched within the runs' circle (region: design).
+  optimize:
+    goals:
+      - {response: sum_std_N, goal: minimize, low: 0.0, high: 55.0}
+      - {response: total.stat_min_N, goal: maximize, low: 0.0, high: 40.0}
 execution:
   backend: local
   timeout_s: 600

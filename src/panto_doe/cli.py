@@ -16,12 +16,19 @@ Exit codes
 from __future__ import annotations
 
 import argparse
+import gc
 import sys
 import traceback
 from collections.abc import Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING
 
+import panto_doe
+from panto_doe.doe.executors.common import WorkerSetupError
 from panto_doe.errors import InputError
+from panto_doe.io import output_folder
+from panto_doe.resources import DEFAULT_PARAMETER_SET, resolve_experiment
+from panto_doe.study.tools import FIGURE_FORMATS
 
 if TYPE_CHECKING:
     from panto_doe.study import RunSummary
@@ -47,6 +54,7 @@ examples:
   panto-doe simulate --param-set corrected_model.yaml --set head_suspension.friction_N=0.5 \\
       --speed 200 --out results/corrected
   panto-doe analyze lab.csv --factors A,B,C --response y --out results/lab
+  panto-doe compare results/larsson_drugge_table3 results/larsson_drugge_table3_fe --out results/cmp
   panto-doe discrepancy data/experiments/free_decay_friction.yaml --out results/decay
   panto-doe discrepancy free_decay_friction --out results/decay   # a shipped example
 
@@ -113,8 +121,6 @@ def _version_text() -> str:
     """``panto-doe --version``: the package version, and Exudyn's without importing it."""
     import importlib.metadata
 
-    import panto_doe
-
     try:
         exudyn = importlib.metadata.version("exudyn")
     except importlib.metadata.PackageNotFoundError:
@@ -141,6 +147,7 @@ def _model_options(sub: argparse.ArgumentParser) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``panto-doe``."""
+
     parser = _Parser(
         prog="panto-doe",
         description="Pantograph–catenary simulation (Exudyn) and design of experiments on "
@@ -204,11 +211,13 @@ def build_parser() -> argparse.ArgumentParser:
     report = command("report", "rebuild report.html from a results folder alone")
     report.add_argument("results", help="results folder written by 'panto-doe run'")
 
-    simulate = command("simulate", "one run: timeseries.csv, metrics.json and a figure")
+    simulate = command(
+        "simulate", "one run: timeseries.csv, metrics.json and a contact-force figure"
+    )
     simulate.add_argument(
         "--param-set",
-        default="larsson_drugge_table1",
-        help="parameter-set name or YAML path (default larsson_drugge_table1)",
+        default=DEFAULT_PARAMETER_SET,
+        help=f"parameter-set name or YAML path (default {DEFAULT_PARAMETER_SET})",
     )
     simulate.add_argument(
         "--set",
@@ -232,9 +241,19 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument(
         "--time-step", type=_positive_float, metavar="S", help="solver step in s (model default)"
     )
+    simulate.add_argument(
+        "--figure",
+        choices=tuple(FIGURE_FORMATS),
+        default="png",
+        help="format of the contact-force figure, or none (default png)",
+    )
     simulate.add_argument("--out", required=True, help="output folder")
 
-    analyze = command("analyze", "analyse any design table (effects, Lenth, ANOVA, plots)")
+    analyze = command(
+        "analyze",
+        "analyse any two-level design table (effects, verdicts, Lenth, ANOVA, plots) and write "
+        "report.html; factor columns numeric or two text levels (alphabetical: first is low)",
+    )
     analyze.add_argument("table", help="CSV with one row per run")
     analyze.add_argument("--factors", type=_factor_list, required=True, help="e.g. A,B,C")
     analyze.add_argument("--response", required=True, help="response column")
@@ -251,9 +270,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     en50318.add_argument("--out", required=True, help="output folder")
 
-    compare = command("compare", "the seed's Table 3 beside several 2^4 results folders")
+    compare = command(
+        "compare",
+        "two results folders side by side (effects with verdicts, ANOVA, key numbers, where "
+        "they differ; with the seed's Table 3 when both are Table 3 studies); one or more "
+        "than two Table 3 folders: the seed's Table 3 beside each",
+    )
     compare.add_argument(
-        "folders", nargs="+", metavar="LABEL=FOLDER", help="e.g. lumped=results/t3 fe=results/t3_fe"
+        "folders",
+        nargs="+",
+        metavar="[LABEL=]FOLDER",
+        help="e.g. results/t3 results/t3_fe, or lumped=results/t3 fe=results/t3_fe "
+        "(default label: the folder's name)",
     )
     compare.add_argument("--out", required=True, help="output folder")
 
@@ -291,12 +319,14 @@ def _failed_line(summary: RunSummary, args: argparse.Namespace) -> str:
 
 def _simulate(args: argparse.Namespace, quiet: bool) -> int:
     """``panto-doe simulate``: exit 0, or 1 when the solver fails on valid inputs."""
-    from panto_doe import study
+    # deferred: the model and study tools load after parsing: --help answers at once, and
+    # simulate loads none of the study machinery (tests/cli/test_quiet_processes.py)
     from panto_doe.model.simulate import SimulationError
+    from panto_doe.study import tools
 
-    overrides = study.parse_assignments(args.assignments)
+    overrides = tools.parse_assignments(args.assignments)
     try:
-        out_dir = study.simulate(
+        out_dir = tools.simulate(
             args.out,
             speed_kmh=args.speed,
             parameter_set=args.param_set,
@@ -304,16 +334,71 @@ def _simulate(args: argparse.Namespace, quiet: bool) -> int:
             n_spans=args.spans,
             eval_spans=args.eval_spans,
             time_step_s=args.time_step,
+            figure=args.figure,
         )
     except SimulationError as error:
         print(f"panto-doe: the run failed: {error}", file=sys.stderr)
         return EXIT_RUNS_FAILED
-    _say(quiet, f"timeseries.csv, metrics.json and contact_force.png written to {out_dir}")
+    figures = [f"contact_force.{fmt}" for fmt in tools.FIGURE_FORMATS[args.figure]]
+    _say(quiet, f"{', '.join(['timeseries.csv', 'metrics.json', *figures])} written to {out_dir}")
     return EXIT_OK
+
+
+def _compare_labels(items: Sequence[str]) -> dict[str, Path]:
+    """``[LABEL=]FOLDER`` arguments → label → folder (default label: the folder's name)."""
+    folders: dict[str, Path] = {}
+    for item in items:
+        label, sep, folder = item.partition("=")
+        if not sep:
+            label, folder = Path(item).name or item, item
+        if not label or not folder or label in folders:
+            raise InputError(
+                "expected [LABEL=]FOLDER with distinct labels",
+                field="folders",
+                value=item,
+                allowed="e.g. results/larsson_drugge_table3 or fe=results/larsson_drugge_table3_fe",
+            )
+        folders[label] = Path(folder)
+    return folders
+
+
+def _compare(args: argparse.Namespace, quiet: bool) -> int:
+    """``panto-doe compare``: print what differs and where the report is."""
+    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
+    from panto_doe.study.side_by_side import compare
+
+    result = compare(_compare_labels(args.folders), Path(args.out))
+    two = result.get("side_by_side") or {}
+    for response, item in two.items():
+        if isinstance(item, dict) and "mean" in item:
+            line = f"{response}: mean " + ", ".join(f"{k} {v:.4g}" for k, v in item["mean"].items())
+            if "sign_flips" in item:
+                line += f"; signs differ: {', '.join(item['sign_flips']) or 'none'}"
+                line += f"; verdicts differ: {', '.join(item['verdict_changes']) or 'none'}"
+            if "per_run" in item:
+                line += f"; per run r = {item['per_run']['pearson_r']:.3f}"
+            _say(quiet, line)
+    for label, s in (result.get("table3") or {}).items():
+        _say(
+            quiet,
+            f"{label} against the seed's Table 3: r = {s['pearson_r']:.3f}, rho = "
+            f"{s['spearman_rho']:.3f}, signs flipped: {', '.join(s['signs_flipped']) or 'none'}",
+        )
+    _say(quiet, f"comparison written to {Path(args.out) / 'report.html'}")
+    return EXIT_OK
+
+
+def _discrepancy(experiment_yaml: str, out: str) -> dict:
+    """Run the discrepancy workflow (:func:`panto_doe.discrepancy.run_discrepancy`) on an
+    experiment file or a shipped example's name (``free_decay_friction``); its summary."""
+    from panto_doe.discrepancy import run_discrepancy  # deferred: loads the model (Exudyn)
+
+    return run_discrepancy(resolve_experiment(experiment_yaml), output_folder(out))
 
 
 def _model_changes(args: argparse.Namespace) -> dict[str, object]:
     """``--param-set`` / ``--set`` of a study command as keyword arguments of the pipeline."""
+    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
     from panto_doe import study
 
     return {
@@ -323,6 +408,7 @@ def _model_changes(args: argparse.Namespace) -> dict[str, object]:
 
 
 def _dispatch(args: argparse.Namespace) -> int:
+    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
     from panto_doe import study
 
     quiet = bool(args.quiet)
@@ -339,6 +425,7 @@ def _dispatch(args: argparse.Namespace) -> int:
             force=args.force,
             **_model_changes(args),
         )
+        # deferred: the report loads matplotlib (~0.7 s CPU)
         from panto_doe.report import key_line
 
         _say(quiet, key_line(summary.out_dir))
@@ -361,6 +448,7 @@ def _dispatch(args: argparse.Namespace) -> int:
         )
         return EXIT_OK
     if args.command == "design":
+        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
         from panto_doe.study.design_text import design_text
 
         changes = _model_changes(args)
@@ -374,6 +462,7 @@ def _dispatch(args: argparse.Namespace) -> int:
     if args.command == "simulate":
         return _simulate(args, quiet)
     if args.command == "en50318":
+        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
         from panto_doe.study.en50318 import RESULT_FILE, validate_reference
 
         result = validate_reference(args.out, study.parse_assignments(args.assignments))
@@ -391,35 +480,12 @@ def _dispatch(args: argparse.Namespace) -> int:
             )
         return EXIT_OK if result.passed else EXIT_RUNS_FAILED
     if args.command == "compare":
-        from pathlib import Path
-
-        from panto_doe.study.compare import compare_table3
-
-        folders = {}
-        for item in args.folders:
-            label, sep, folder = item.partition("=")
-            if not sep or not label or not folder:
-                raise InputError(
-                    "expected LABEL=FOLDER",
-                    field="folders",
-                    value=item,
-                    allowed="e.g. fe=results/larsson_drugge_table3_fe",
-                )
-            folders[label] = Path(folder)
-        summary = compare_table3(folders, Path(args.out))
-        for label, s in summary.items():
-            _say(
-                quiet,
-                f"{label}: r = {s['pearson_r']:.3f}, rho = {s['spearman_rho']:.3f}, "
-                f"signs flipped: {', '.join(s['signs_flipped']) or 'none'}",
-            )
-        _say(quiet, f"comparison written to {args.out}")
-        return EXIT_OK
+        return _compare(args, quiet)
     if args.command == "analyze":
         out_dir = study.analyze(args.table, args.factors, args.response, args.out)
         _say(quiet, f"analysis written to {out_dir}")
         return EXIT_OK
-    summary = study.discrepancy(args.experiment, args.out)
+    summary = _discrepancy(args.experiment, args.out)
     named = summary.get("named_effect")
     _say(
         quiet,
@@ -450,8 +516,6 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as stop:  # --help, --version or a usage error (exit code 2)
         return stop.code if isinstance(stop.code, int) else EXIT_OK
-    from panto_doe.doe.executors.common import WorkerSetupError
-
     try:
         return _dispatch(args)
     except InputError as error:
@@ -478,5 +542,19 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
 
 
+def console_main() -> int:
+    """The ``panto-doe`` executable: :func:`main`, then a quick exit of the process.
+
+    ``gc.freeze()`` moves every object to the collector's permanent generation, so that the
+    interpreter's collections at shutdown skip them: they freed nothing the operating
+    system does not free anyway and cost 0.2-0.3 s CPU after a simulation (measured with
+    ``benchmarks/bench_command.py``). Only here, never in :func:`main`, which tests and
+    scripts call in a process that goes on.
+    """
+    code = main()
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(console_main())

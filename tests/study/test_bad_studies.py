@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from study_helpers import assert_refused
 
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, main
 from panto_doe.errors import InputError
@@ -171,6 +172,28 @@ CASES = [
         "options",
     ),
     (
+        "five_pantographs",
+        "  n_spans: 12",
+        "  n_spans: 12\n  trailing_pantographs_m: [50.0, 100.0, 150.0, 200.0]",
+        "run.trailing_pantographs_m",
+        "trailing_pantographs_m",
+    ),
+    (
+        "definitive_screening_of_two_factors",
+        "type: full_factorial_2level",
+        "type: definitive_screening",
+        "factors",
+        "factors:",
+    ),
+    (
+        "effects_of_a_definitive_screening",
+        "design:\n  type: full_factorial_2level\n  seed: 3\n",
+        "  - {name: S, path: head_suspension.end_stop_distance_m, low: 0.03, high: 0.04, unit: m}\n"
+        "design:\n  type: definitive_screening\n  seed: 3\nanalysis: {models: [effects]}\n",
+        "analysis.models[0]",
+        "analysis:",
+    ),
+    (
         "list_for_mapping",
         "  overrides: {frame.frame_damping_Ns_per_m: 63.5}",
         "  overrides: [1, 2]",
@@ -178,13 +201,6 @@ CASES = [
         "overrides",
     ),
 ]
-
-
-def _line_of(text: str, needle: str) -> int:
-    for number, line in enumerate(text.splitlines(), start=1):
-        if needle in line:
-            return number
-    raise AssertionError(f"{needle!r} not in the study text")
 
 
 def test_good_study_is_valid(tmp_path: Path) -> None:
@@ -202,19 +218,7 @@ def test_bad_study_names_file_line_field(
     tmp_path: Path, case: str, old: str, new: str, field: str | None, marker: str
 ) -> None:
     assert old in GOOD, f"case {case}: {old!r} not in the good study"
-    text = GOOD.replace(old, new, 1)
-    path = tmp_path / f"{case}.yaml"
-    path.write_text(text)
-    with pytest.raises(InputError) as caught:
-        validate(path)
-    error = caught.value
-    assert error.file == str(path)
-    assert error.line == _line_of(text, marker), str(error)
-    assert error.field == field, str(error)
-    message = str(error)
-    assert message.startswith(f"{path}:{error.line}")
-    if field is not None:
-        assert error.allowed, f"no 'allowed' text in: {message}"
+    assert_refused(tmp_path / f"{case}.yaml", GOOD.replace(old, new, 1), field, marker)
 
 
 @pytest.mark.parametrize("case", ["unknown_top_key", "unknown_nested_key"])

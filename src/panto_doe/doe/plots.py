@@ -26,6 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
+from matplotlib import rcParams
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -51,11 +52,19 @@ def new_figure(figsize: tuple[float, float]) -> Figure:
 
 
 def save_figure(fig: Figure, stem: str | Path) -> list[Path]:
-    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it."""
+    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it.
+
+    Both are cropped to the figure's tight bounding box, measured once with the PNG's
+    renderer: ``savefig(bbox_inches="tight")`` would lay the figure out once more for each
+    format (a third of the time of writing both). The PNG is the same; the SVG's page may
+    differ from a box measured with its own text metrics by a fraction of a point.
+    """
+    fig.set_dpi(DPI)
+    box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
     paths = []
     for fmt in FORMATS:
         buffer = io.BytesIO()
-        fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches="tight")
+        fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches=box)
         paths.append(atomic_write_bytes(Path(f"{stem}.{fmt}"), buffer.getvalue()))
     fig.clear()
     return paths
@@ -81,11 +90,15 @@ class PlotLabels:
         of the coded −1/+1 (0 → the midpoint).
     response_unit
         Unit of the response (``"N"``).
+    text_levels
+        (low, high) text levels of a categorical factor (``{"wear": ("new", "worn")}``),
+        shown at its coded −1/+1 instead of numbers.
     """
 
     units: Mapping[str, str] = field(default_factory=dict)
     natural: Mapping[str, tuple[float, float]] = field(default_factory=dict)
     response_unit: str | None = None
+    text_levels: Mapping[str, tuple[str, str]] = field(default_factory=dict)
 
     def factor(self, name: str) -> str:
         """``"C [Ns/m]"`` (or ``"C"`` without a unit)."""
@@ -104,10 +117,16 @@ class PlotLabels:
         low, high = self.natural[name]
         return (low + high) / 2.0 + float(coded) * (high - low) / 2.0
 
+    def tick(self, name: str, coded: float) -> str:
+        """Tick label of a level: its text level, or its natural value."""
+        if name in self.text_levels and coded in (-1.0, 1.0):
+            return self.text_levels[name][int(coded > 0)]
+        return f"{self.level(name, coded):g}"
+
     def level_text(self, name: str, coded: float) -> str:
-        """``"K = 950 N/m"``."""
+        """``"K = 950 N/m"`` (``"wear = worn"`` for a text level)."""
         unit = self.units.get(name) if name in self.natural else None
-        return f"{name} = {self.level(name, coded):g}" + (f" {unit}" if unit else "")
+        return f"{name} = {self.tick(name, coded)}" + (f" {unit}" if unit else "")
 
 
 def place_labels(
@@ -283,7 +302,7 @@ def main_effects_plot(
         means = data.groupby(name)[response].mean()
         x = [labels.level(name, c) for c in means.index]
         ax.plot(x, means.to_numpy(), "o-")
-        ax.set_xticks(x, [f"{v:g}" for v in x])
+        ax.set_xticks(x, [labels.tick(name, c) for c in means.index])
         ax.axhline(data[response].mean(), color="grey", lw=0.8, ls="--")
         ax.set_xlabel(labels.factor(name))
     for row in axes:
@@ -324,7 +343,7 @@ def interaction_plot(
             means = group.groupby(a)[response].mean()
             x = [labels.level(a, c) for c in means.index]
             ax.plot(x, means.to_numpy(), "o-", label=labels.level_text(b, level))
-            ax.set_xticks(x, [f"{v:g}" for v in x])
+            ax.set_xticks(x, [labels.tick(a, c) for c in means.index])
         ax.set_xlabel(labels.factor(a))
         ax.set_title((titles or {}).get((a, b), f"{a}:{b}"), fontsize=8)
         ax.legend(fontsize=7)
@@ -337,6 +356,12 @@ def interaction_plot(
     return save_figure(fig, stem)
 
 
+def residual_bins(n: int) -> int:
+    """Sturges' rule, ⌈log₂ n⌉ + 1 bins for n values (5 for the 9 runs of a two-factor CCD;
+    the former ⌊√n⌋ gave 3 equal bins of 3 there, drawn as one block)."""
+    return int(np.ceil(np.log2(max(n, 1)))) + 1
+
+
 def residual_plots(
     anova: AnovaResult,
     stem: str | Path,
@@ -344,7 +369,11 @@ def residual_plots(
     *,
     unit: str | None = None,
 ) -> list[Path]:
-    """Normal probability plot, residuals vs fitted, histogram, residuals vs run order."""
+    """Normal probability plot, residuals vs fitted, histogram, residuals vs run order.
+
+    The histogram has :func:`residual_bins` bins with outlined bars: equal neighbouring
+    counts stay visible as separate bins instead of merging into one block.
+    """
     from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
 
     resid, fitted = anova.residuals, anova.fitted
@@ -356,7 +385,7 @@ def residual_plots(
     axes[0, 1].plot(fitted, resid, "o")
     axes[0, 1].axhline(0.0, color="grey", lw=0.8)
     axes[0, 1].set(xlabel=f"fitted{u}", ylabel=f"residual{u}", title="Residuals vs fitted")
-    axes[1, 0].hist(resid, bins=max(3, int(np.sqrt(len(resid)))))
+    axes[1, 0].hist(resid, bins=residual_bins(len(resid)), edgecolor="black", linewidth=0.8)
     axes[1, 0].set(xlabel=f"residual{u}", title="Histogram")
     order = np.arange(1, len(resid) + 1) if run_order is None else np.asarray(run_order)
     axes[1, 1].plot(order, resid, "o")

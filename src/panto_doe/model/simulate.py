@@ -1,10 +1,12 @@
 """Run one pantograph–catenary simulation and compute the seed's contact-force statistics.
 
-Project solver settings (notes/exudyn.md, measured): generalized-α, constant step
-``run.time_step_s`` (1e-3 s), Rxyz rotation nodes, Newton relative tolerance 1e-5, the fast
-Exudyn module (``sys.exudynFast = True``, :mod:`panto_doe.model.exudyn_loader`), no
-solution file, sensors stored internally. The system is ``SC.Reset()`` after each run
-(memory leak with symbolic user functions otherwise).
+Project solver settings (defaults in :mod:`panto_doe.model.run`, steps checked by
+tests/model/test_convergence.py and benchmarks/convergence_defaults.py): generalized-α,
+constant step ``run.time_step_s`` (5e-4 s), Rxyz rotation nodes, Newton relative tolerance
+1e-4, sensors sampled every ``run.output_period_s`` (1e-3 s), the fast Exudyn module
+(``sys.exudynFast = True``, :mod:`panto_doe.model.exudyn_loader`), no solution file,
+sensors stored internally. The system is ``SC.Reset()`` after each run (memory leak with
+symbolic user functions otherwise, tests/model/test_memory.py).
 
 Statistics (seed, eq. 1 and Table 3): over the evaluation window (head centre in spans
 ``run.eval_spans``), for the front strip, the rear strip and their sum: mean F_m, standard
@@ -25,10 +27,15 @@ from panto_doe.model.assembly import BuiltModel, build_model
 from panto_doe.model.catenary import CATENARY_KINDS
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.filters import lowpass
+from panto_doe.model.metrics import SUM_STD, SUPPORT_UPLIFT
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
 
-STATISTICS = ("mean_N", "std_N", "max_N", "min_N", "stat_max_N", "stat_min_N", "loss_share")
+#: Fewest system coordinates (ODE2 + algebraic) solved with Exudyn's sparse linear solver:
+#: one WBL88 on the lumped line (44 + 45) solves 2-8 % faster sparse than dense, two 1.3x and
+#: three 1.7x faster (benchmarks/bench_model.py lever ``sparse``, benchmarks/bench_scale.py
+#: with and without ``--dense``); smaller systems were not measured and stay dense.
+SPARSE_FROM_COORDINATES = 89
 
 
 class SimulationError(RuntimeError):
@@ -61,8 +68,9 @@ class SimulationResult:
 def solver_settings(run: RunConditions, end_time_s: float, model: BuiltModel | None = None) -> Any:
     """Exudyn SimulationSettings for ``run`` (project settings unless ``run`` says otherwise).
 
-    A model with a sparse catenary (``model.drawing["line"]["sparse"]``) gets Exudyn's sparse
-    linear solver; the small rigid-body systems keep the dense default.
+    A model with a sparse catenary (``model.drawing["line"]["sparse"]``) or at least
+    :data:`SPARSE_FROM_COORDINATES` system coordinates gets Exudyn's sparse linear solver;
+    smaller systems keep the dense default.
     """
     exu = load_exudyn()
     s = exu.SimulationSettings()
@@ -76,9 +84,18 @@ def solver_settings(run: RunConditions, end_time_s: float, model: BuiltModel | N
     s.solution.sensors.writePeriod = run.output_period_s or run.time_step_s
     s.show.statistics = False
     s.show.computationTime = False
-    if model is not None and model.drawing.get("line", {}).get("sparse"):
+    if model is not None and (
+        model.drawing.get("line", {}).get("sparse")
+        or _coordinates(model) >= SPARSE_FROM_COORDINATES
+    ):
         s.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     return s
+
+
+def _coordinates(model: BuiltModel) -> int:
+    """Coordinates the solver iterates on: ODE2 and algebraic (an assembled system)."""
+    data = model.mbs.systemData
+    return len(data.GetODE2Coordinates()) + len(data.GetAECoordinates())
 
 
 def end_time_s(model: BuiltModel) -> float:
@@ -158,10 +175,10 @@ def compute_metrics(
         if lowpass_hz > 0:
             force = lowpass(time_s, force, lowpass_hz)
         metrics[key] = contact_statistics(force[window])
-    metrics["sum_std_N"] = float(sum(metrics[n]["std_N"] for n in names))
+    metrics[SUM_STD] = float(sum(metrics[n]["std_N"] for n in names))
     uplift = _support_uplift_mm(timeseries, span_length_m, eval_spans)
     if uplift is not None:
-        metrics["uplift_at_support_max_mm"] = uplift
+        metrics[SUPPORT_UPLIFT] = uplift
     return metrics
 
 
@@ -187,12 +204,17 @@ def lowpass_hz(model_or_parameters: Any, run: RunConditions) -> float:
     return CATENARY_KINDS[parameters.catenary_kind].default_lowpass_hz
 
 
-def run_model(model: BuiltModel) -> pd.DataFrame:
-    """Solve an assembled model and return its time series (SimulationError on failure)."""
+def run_model(model: BuiltModel, settings: Any = None) -> pd.DataFrame:
+    """Solve an assembled model and return its time series (SimulationError on failure).
+
+    ``settings``: Exudyn SimulationSettings to solve with (None: :func:`solver_settings`;
+    benchmarks/bench_model.py passes modified ones to measure solver levers).
+    """
     exu = load_exudyn()
     run = model.run
     t_end = end_time_s(model)
-    settings = solver_settings(run, t_end, model)
+    if settings is None:
+        settings = solver_settings(run, t_end, model)
     model.deadline_s[0] = time.perf_counter() + run.time_limit_s
     try:
         ok = exu.SolveDynamic(
@@ -209,10 +231,8 @@ def run_model(model: BuiltModel) -> pd.DataFrame:
     if ok is False:
         raise SimulationError(f"solver did not converge at {run}")
     ts = _timeseries(model)
-    if (
-        not np.isfinite(ts.to_numpy()).all()
-        or ts["time_s"].iloc[-1] < t_end - 1.5 * run.time_step_s
-    ):
+    sample_s = max(run.time_step_s, settings.solution.sensors.writePeriod)
+    if not np.isfinite(ts.to_numpy()).all() or ts["time_s"].iloc[-1] < t_end - 1.5 * sample_s:
         raise SimulationError(f"incomplete or non-finite solution at {run}")
     return ts
 

@@ -70,7 +70,7 @@ class FactorialAnalysis:
     effects: EffectsResult
     lenth: LenthResult
     anova: AnovaResult
-    coding: dict[str, dict[str, float | bool]] = field(default_factory=dict)
+    coding: dict[str, dict[str, float | bool | list[str]]] = field(default_factory=dict)
     source: str | None = None
     alpha: float = 0.05
 
@@ -84,6 +84,42 @@ class FactorialAnalysis:
         table["active_me"] = table["abs_effect"] > self.lenth.me
         table["active_sme"] = table["abs_effect"] > self.lenth.sme
         return table
+
+
+def _text_levels(data: pd.DataFrame, name: str, source: str | None) -> tuple[str, str] | None:
+    """The two text levels of a categorical factor column in alphabetical order; None for a
+    column with any number in it (numbers mixed with text are refused by the numeric check,
+    naming the line); any other count of text levels is refused."""
+    if name not in data or pd.api.types.is_numeric_dtype(data[name]):
+        return None
+    given = data[name].dropna()
+    if given.empty or pd.to_numeric(given, errors="coerce").notna().any():
+        return None
+    if len(given) < len(data):
+        raise InputError(
+            "empty factor setting",
+            file=source,
+            line=int(np.flatnonzero(data[name].isna())[0]) + 2,
+            field=name,
+            allowed="a level in every row",
+        )
+    levels = sorted({str(v).strip() for v in given})
+    if len(levels) != 2:
+        raise _level_count_error(
+            name, levels, source, "two text levels (e.g. new, worn) or numbers"
+        )
+    return levels[0], levels[1]
+
+
+def _level_count_error(name: str, levels: list, source: str | None, allowed: str) -> InputError:
+    """A factor column with another count of levels than a two-level analysis takes."""
+    return InputError(
+        f"a two-level analysis needs exactly two levels per factor, found {len(levels)}",
+        file=source,
+        field=name,
+        value=levels[:6],
+        allowed=allowed,
+    )
 
 
 def _numeric_column(data: pd.DataFrame, name: str, source: str | None) -> pd.Series:
@@ -111,7 +147,8 @@ def code_two_level(
     *,
     coded: bool | None = None,
     source: str | None = None,
-) -> tuple[pd.DataFrame, dict[str, dict[str, float | bool]]]:
+    natural_levels: Mapping[str, tuple[float, float]] | None = None,
+) -> tuple[pd.DataFrame, dict[str, dict[str, float | bool | list[str]]]]:
     """Return a copy of ``data`` with the factor columns coded −1/0/+1, and the coding used.
 
     Parameters
@@ -119,12 +156,25 @@ def code_two_level(
     coded
         True: the columns are already coded; False: natural units (two levels mapped to
         ±1); None: decide per factor (values within {−1, 0, 1} count as coded).
+    natural_levels
+        The natural values of −1 and +1 per factor, when the columns come coded from the
+        design that knows them (implies ``coded=True``). The coding of a factor is
+        ``{"coded_input", "low", "high"}``, ``coded_input`` true when its natural levels
+        are unknown; a column of two text levels (alphabetical: the first is −1) is coded
+        with ``"levels"``: the two texts.
     """
+    if natural_levels is not None:
+        coded = True
     if not factors:
         raise InputError("no factors given", file=source, field="factors", value=[])
     out = data.copy()
-    coding: dict[str, dict[str, float | bool]] = {}
+    coding: dict[str, dict[str, float | bool | list[str]]] = {}
     for name in factors:
+        text = _text_levels(data, name, source)
+        if text is not None:  # two text levels: alphabetical order, the first is low (−1)
+            out[name] = np.where(data[name].astype(str).str.strip() == text[0], -1.0, 1.0)
+            coding[name] = {"coded_input": False, "low": -1.0, "high": 1.0, "levels": list(text)}
+            continue
         values = _numeric_column(data, name, source)
         if values.isna().any():
             row = int(np.flatnonzero(values.isna())[0])
@@ -146,6 +196,10 @@ def code_two_level(
                 value=levels[:5],
                 allowed="-1, +1 (0 for centre points)",
             )
+        if is_coded and natural_levels is not None:
+            low, high = natural_levels[name]
+            coding[name] = {"coded_input": False, "low": low, "high": high}
+            continue
         if is_coded and coded is not False:
             coding[name] = {"coded_input": True, "low": -1.0, "high": 1.0}
             continue
@@ -155,12 +209,8 @@ def code_two_level(
             out[name] = np.where(values == low, -1.0, np.where(values == high, 1.0, 0.0))
             coding[name] = {"coded_input": False, "low": low, "high": high}
             continue
-        raise InputError(
-            f"a two-level analysis needs exactly two levels per factor, found {len(levels)}",
-            file=source,
-            field=name,
-            value=levels[:6],
-            allowed="two distinct values (plus the midpoint for centre runs)",
+        raise _level_count_error(
+            name, levels, source, "two distinct values (plus the midpoint for centre runs)"
         )
     centre_rows = (out[list(factors)] == 0.0).any(axis=1) & ~(out[list(factors)] == 0.0).all(axis=1)
     if centre_rows.any():
@@ -210,15 +260,19 @@ def analyze_factorial(
     coded: bool | None = None,
     expected_ids: Sequence[object] | None = None,
     source: str | None = None,
+    natural_levels: Mapping[str, tuple[float, float]] | None = None,
 ) -> FactorialAnalysis:
     """Effects, Lenth's PSE/ME/SME and ANOVA of a two-level design given as a DataFrame.
 
-    Parameters are those of :func:`analyze_table` (``data`` instead of a file) and of
-    :func:`~panto_doe.doe.analysis.anova.factorial_anova`.
+    Parameters are those of :func:`analyze_table` (``data`` instead of a file), of
+    :func:`~panto_doe.doe.analysis.anova.factorial_anova` and ``natural_levels`` of
+    :func:`code_two_level`.
     """
     factors = list(factors)
     _check_names(factors, response, source)
-    coded_data, coding = code_two_level(data, factors, coded=coded, source=source)
+    coded_data, coding = code_two_level(
+        data, factors, coded=coded, source=source, natural_levels=natural_levels
+    )
     y = _numeric_column(coded_data, response, source)
     coded_data[response] = y
     n_used = int(np.isfinite(y).sum())
@@ -470,9 +524,12 @@ def write_analysis(
     natural = {
         name: (float(c["low"]), float(c["high"]))
         for name, c in result.coding.items()
-        if not c.get("coded_input")
+        if not c.get("coded_input") and "levels" not in c
     }
-    labels = PlotLabels(units=dict(units or {}), natural=natural, response_unit=response_unit)
+    text = {n: tuple(c["levels"]) for n, c in result.coding.items() if "levels" in c}
+    labels = PlotLabels(
+        units=dict(units or {}), natural=natural, response_unit=response_unit, text_levels=text
+    )
     pairs, titles = estimable_pairs(effects)
     term_labels = {
         t: (f"{t} = " + " = ".join(titles[tuple(t.split(":"))].split(" = ")[1:]))
