@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 from pathlib import Path
 
@@ -13,7 +14,12 @@ import yaml
 from panto_doe.cli import EXIT_BAD_INPUT, main
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.driven import InverseDynamics, gaussian, simulate
-from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+from panto_doe.discrepancy.driven_generator import (
+    TrueSystem,
+    generate,
+    multisine,
+    simulate_exact,
+)
 from panto_doe.discrepancy.workflow import diagnose, run_discrepancy
 from panto_doe.errors import InputError
 
@@ -92,6 +98,22 @@ def test_generator_sticks_exactly() -> None:
     moving = generate(TrueSystem(1.0, 0.0, 5.0, friction_N=0.5), u, 2.0, 500.0, rng, 0, 0)
     assert np.ptp(moving.x_true) > 0 and 0 < moving.info["stuck_share"] < 1
     assert t.size == rec.t.size
+
+
+def test_generator_sampling_does_not_change_the_motion() -> None:
+    """A coarse record is the fine one at its samples: the generator integrates on its own
+    steps, so slip phases shorter than a sample interval (which ended between two output
+    samples and once stopped the coarse score table) must leave no trace in the sampling.
+    Tolerance 1e-6 of the travel: DOP853 at rtol 1e-9, atol 1e-12 m, interpolated linearly
+    between its own points at the sticking events (measured difference: 0 at shared steps)."""
+    sys_ = TrueSystem(2.0, 2000.0, 20.0, friction_N=2.0)
+    u = multisine(np.random.default_rng(6001), 0.5, 15.0, 50.0)
+    fine = np.arange(10000) * 0.002
+    x_fine, stuck_fine = simulate_exact(sys_, u, fine)
+    x_coarse, stuck_coarse = simulate_exact(sys_, u, fine[::10])
+    assert 0 < stuck_coarse < 1
+    assert np.max(np.abs(x_coarse - x_fine[::10])) < 1e-6 * np.ptp(x_fine)
+    assert stuck_coarse == pytest.approx(stuck_fine, abs=1e-6)
 
 
 class _Sampled:
@@ -318,3 +340,34 @@ def test_output_error_friction_follows_exact_sticking() -> None:
         1e-4,
     )
     assert np.sqrt(np.mean((x - exact.x_true) ** 2)) < 0.01 * np.ptp(exact.x_true)
+
+
+def _score_table_case():
+    """``run_case`` of scripts/driven_scores.py: a case exactly as the score table runs it."""
+    path = Path(__file__).resolve().parents[2] / "scripts" / "driven_scores.py"
+    spec = importlib.util.spec_from_file_location("driven_scores", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.run_case
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("hidden", "seed"), [("friction", 5000), ("control", 6000)])
+def test_output_error_score_table_cases_at_500_hz(hidden: str, seed: int) -> None:
+    """Two cases of the output_error score table at 500 Hz (≈ 62 samples per period): the
+    hidden friction named alone, the control nothing_missing."""
+    row = _score_table_case()((hidden, seed, "output_error", 500.0))
+    assert row["correct"] == 1, row
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="at 6 samples per period output_error holds the force linear between samples: "
+    "with the true parameters that alone leaves 8.9 x the position noise "
+    "(scripts/driven_input_hold.py), which a stiffness and a damping change absorb",
+)
+def test_output_error_score_table_control_at_50_hz() -> None:
+    """The coarse control (≈ 6 samples per period) should be nothing_missing; it is not yet."""
+    row = _score_table_case()(("control", 6000, "output_error", 50.0))
+    assert row["verdict"] == "nothing_missing", row
