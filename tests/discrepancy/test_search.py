@@ -57,8 +57,7 @@ def test_pair_does_not_win_on_an_unconverged_single():
     problem = _problem(a=1.5, b=0.0)  # only a is hidden
     null, (a, b, pair) = _candidates(problem, a_single=0.75)
     assert _partners_pay(pair, (a, b))  # the old rule: the pair beats both singles
-    for single in (a, b):
-        _converge_single(problem, single, pair, (), null, max_nfev=30, tol=1e-8)
+    a, b = (_converge_single(problem, s, pair, (), null, max_nfev=30, tol=1e-8) for s in (a, b))
     # refitted from the pair's start the single reaches the truth (noise 0.05 on 2000
     # samples of a unit sine: standard error of a ≈ 0.002, 0.01 is 5 SE) ...
     assert abs(a.result.values["a"] - 1.5) < 0.01
@@ -69,8 +68,7 @@ def test_pair_does_not_win_on_an_unconverged_single():
 def test_pair_with_both_effects_still_pays():
     problem = _problem(a=1.5, b=0.8)
     null, (a, b, pair) = _candidates(problem, a_single=0.75)
-    for single in (a, b):
-        _converge_single(problem, single, pair, (), null, max_nfev=30, tol=1e-8)
+    a, b = (_converge_single(problem, s, pair, (), null, max_nfev=30, tol=1e-8) for s in (a, b))
     assert _partners_pay(pair, (a, b))
 
 

@@ -19,6 +19,7 @@ Experiment file (names fixed so that other tools can write it)::
              friction_N: 0.0}       # the base model (0 = absent)
     refit: [mass_kg, viscous_damping_Ns_per_m]   # refitted in the base model and every candidate
     sensor: {bias_fraction: 0.02, drift_fraction: 0.0}  # of the force record's range
+    tolerance: {viscous_damping_Ns_per_m: 0.1}  # optional: accuracy of base values (fraction)
     validate: ../measurements/other.csv     # optional; or {data: ..., rows: [a, b]}
     substeps: 8                     # optional, output_error: integration steps per sample
 
@@ -66,9 +67,12 @@ import pandas as pd
 import yaml
 from scipy.ndimage import gaussian_filter1d
 
-from panto_doe.discrepancy.effects import Effect, ParamSpec, category
-from panto_doe.discrepancy.experiment import Run, SensorPrior, unknown_field_message
+from panto_doe.discrepancy import measurement
+from panto_doe.discrepancy.case import Case
+from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
+from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field_message
 from panto_doe.discrepancy.fitting import Problem, fit, noise_std
+from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
 from panto_doe.errors import InputError
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
@@ -123,6 +127,7 @@ _TOP_KEYS = (
     "sensor",
     "validate",
     "substeps",
+    "tolerance",
 )
 #: Gaussian kernels are truncated at this many widths (beyond: e^−32 of the peak; at 4 the
 #: truncated second-derivative kernel has a non-zero sum, a 9 % error at 2 Hz, width 3).
@@ -140,9 +145,6 @@ MIN_WIDTH_SAMPLES = 1.5
 #: Silverbox simulation took 1.2 s instead of 0.03 s (stiff Newton solves), for a law that
 #: differs from Coulomb's only within a thousandth of the speeds the record reaches.
 V_REG_SHARE = 1e-3
-#: Share of the samples at each end of the travel where no end stop is sought (a stop
-#: there acts on nearly every sample: not a kink but a changed K and a constant force).
-END_STOP_MARGIN = 0.1
 #: Output error: ω h of the integration step (Störmer–Verlet's relative frequency error is
 #: (ω h)²/24: 10⁻⁴ at 0.05).
 OMEGA_STEP = 0.05
@@ -169,6 +171,7 @@ class DrivenExperiment:
     rows: tuple[int, int] | None = None
     validation_rows: tuple[int, int] | None = None
     method_given: bool = False
+    tolerance: dict[str, float] = dataclasses.field(default_factory=dict)
     rig = None
     parameter_set = None
 
@@ -375,6 +378,7 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
         method=method,
         refit=tuple(refit),
         sensor=SensorPrior(**sensor_values),
+        tolerance=tolerances(path, raw, SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS),
         units=units,
         validation=validation,
         substeps=substeps,
@@ -675,12 +679,10 @@ def driven_effects(scales: dict[str, float]) -> tuple[Effect, ...]:
 
     ``scales``: ``force`` R_u, ``position`` R_x, ``velocity`` R_v, ``x_min``, ``x_max``.
     A progressive (cubic) term may soften as well as harden here (k3 of either sign): a
-    drive's travel is two-sided. The end stop's S leaves :data:`END_STOP_MARGIN` of the
-    samples on either side: a stop at the edge acts over the whole record and is a changed
-    K plus a constant force (measured: a hidden stiffness named end_stop+preload at S = x_min,
-    K_B = the new K, ΔBIC 10 better than stiffness alone from n_eff 287 against 284; with S
-    kept 10 % of the *travel* inside, still 5/10 preloads named end_stop+stiffness, S at
-    that bound, few samples beyond it).
+    drive's travel is two-sided. The end stop's S may lie anywhere in the travel; a stop
+    the record does not pass on both sides is set aside before it is named
+    (:mod:`panto_doe.discrepancy.plausibility`: this rule replaces a bound of 10–90 % of the
+    samples chosen after seeing table cases).
     """
     ru, rx, rv = scales["force"], scales["position"], scales["velocity"]
     src = "assumed: bounds from the record's ranges (force, position, velocity)"
@@ -707,8 +709,8 @@ def driven_effects(scales: dict[str, float]) -> tuple[Effect, ...]:
             (
                 spec(
                     "end_stop_distance_m",
-                    scales["x_stop_low"],
-                    scales["x_stop_high"],
+                    scales["x_min"],
+                    scales["x_max"],
                     0.1 * rx,
                 ),
                 spec("end_stop_stiffness_N_per_m", 0.0, 1e4 * k_sc, 10 * k_sc),
@@ -733,7 +735,12 @@ def driven_effects(scales: dict[str, float]) -> tuple[Effect, ...]:
             "quadratic damping c2 ẋ|ẋ|",
         ),
     )
-    return tuple(Effect(name, (KIND,), params, desc) for name, params, desc in table)
+    return tuple(
+        dataclasses.replace(
+            effect(name, "free_decay"), kinds=(KIND,), params=params, description=desc, seeds=()
+        )
+        for name, params, desc in table
+    )
 
 
 def _mass_spec(scales: dict[str, float]) -> ParamSpec:
@@ -784,8 +791,6 @@ def _scales(u, x, v, a) -> dict[str, float]:
         "acceleration": rng(a),
         "x_min": float(np.min(x)),
         "x_max": float(np.max(x)),
-        "x_stop_low": float(np.percentile(x, 100 * END_STOP_MARGIN)),
-        "x_stop_high": float(np.percentile(x, 100 * (1 - END_STOP_MARGIN))),
     }
 
 
@@ -924,7 +929,7 @@ def driven_seeds(exp: DrivenExperiment, problem: Problem, scales, refit):
         lin = _linear_estimate(exp, own + refit_names, problem.base)
         starts = [lin] if lin else []
         if eff.name == "end_stop":
-            for s in np.linspace(scales["x_stop_low"], scales["x_stop_high"], 6):
+            for s in np.linspace(scales["x_min"], scales["x_max"], 8)[1:-1]:
                 for kb in (3.0, 10.0):
                     k = max(problem.base["stiffness_N_per_m"], scales["force"] / scales["position"])
                     starts.append(
@@ -939,7 +944,7 @@ def driven_seeds(exp: DrivenExperiment, problem: Problem, scales, refit):
             for v in np.geomspace(p.scale * 0.05, p.scale * 20, 6):
                 starts.append({p.name: float(v)})
         seeds[eff.name] = starts
-    return lambda eff: seeds[eff.name]
+    return lambda eff: seeds.get(eff.name, [])
 
 
 def null_start(exp: DrivenExperiment, problem: Problem, refit) -> dict[str, float]:
@@ -960,12 +965,17 @@ def predict_record(exp: DrivenExperiment, setup: DrivenSetup, table: pd.DataFram
     """(time, measured, predicted) of the frozen model on another record, same method."""
     t, u, x, dt = _record_arrays(table)
     inv = InverseDynamics(t, u, x, dt, width=setup.window)
+    own, chain = measurement.split(values)
     if setup.method == "inverse_dynamics":
-        return inv.t, inv.y, inv.predict(values)
+        return (
+            inv.t,
+            inv.y,
+            measurement.apply_chain(chain, inv.t, inv.predict(own), np.zeros(inv.t.size, int)),
+        )
     span = (float(np.min(x)), float(np.max(x)))
     pred = simulate(
-        {**values, "force_bias_N": 0.0, "force_drift_N": 0.0},
-        u - values.get("force_bias_N", 0.0),
+        {**own, "force_bias_N": 0.0, "force_drift_N": 0.0},
+        u - own.get("force_bias_N", 0.0),
         dt,
         inv.Lx[0],
         inv.Lv[0],
@@ -975,7 +985,7 @@ def predict_record(exp: DrivenExperiment, setup: DrivenSetup, table: pd.DataFram
         setup.v_reg,
         setup.smoothing,
     )
-    return t, x, pred
+    return t, x, measurement.apply_chain(chain, t, pred, np.zeros(t.size, int))
 
 
 def gap_of(measured: np.ndarray, predicted: np.ndarray, sigma: float) -> dict[str, float]:
@@ -1060,8 +1070,6 @@ def driven_case(exp: DrivenExperiment):
     The refitted base values start from the better of the declared values and their
     equation-error estimate (:func:`null_start`); every candidate refits them too.
     """
-    from panto_doe.discrepancy.workflow import Case
-
     problem, setup = driven_problem(exp)
     effects = driven_effects(setup.scales)
     refit = refit_specs(exp, effects, setup.scales)
@@ -1088,6 +1096,12 @@ def driven_case(exp: DrivenExperiment):
         # best single with every other effect), as on line tests; inverse dynamics: all
         all_pairs=setup.method != "output_error",
         hooks=DrivenHooks(exp, setup),
+        plausible=mechanism_checks(
+            exp.runs[0].table["time_s"].to_numpy(),
+            exp.runs[0].table["position_m"].to_numpy(),
+            problem.base,
+        ),
+        tolerance=exp.tolerance,
     )
 
 

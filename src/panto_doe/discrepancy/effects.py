@@ -2,9 +2,12 @@
 
 Each effect is a real option of the model: its parameters are fields of the rig's
 ``suspension`` block (the same names as ``head_suspension.*`` of a parameter set) or, for
-line tests, dotted parameter paths of the pantograph model. ``category`` tells apart
-parameter drift (a value the base model already has changed: K, C, P, …) from missing
-physics (an option the base model has off: friction 0, no end stop, hardening 0, …).
+line tests, dotted parameter paths of the pantograph model; measurement-chain effects
+(:mod:`panto_doe.discrepancy.measurement`) act on the model's output instead. An effect
+declares its change (``change``): ``drift`` (a value the base model already has, changed: K,
+C, P), ``physics`` (an option the base model may have off: friction 0, no end stop,
+hardening 0 — drift when the base has it on, read from ``presence``) or ``measurement``
+(the sensor, not the suspension); :func:`category` reads that declaration.
 
 Physical ranges (used by the synthetic tests, never by the fit) come from seed Table 2 where
 it gives one (C 1–10 Ns/m, K 950–1250 N/m, F 0.1–1 N, S 0.03–0.04 m); the others are
@@ -15,10 +18,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """A fitted parameter: bounds of the fit, typical scale, physical range of the tests."""
+    """A fitted parameter: bounds of the fit, typical scale, physical range of the tests.
+
+    ``off`` is the value at which the effect is absent, the start of "nothing missing"
+    when the base model does not have the parameter (a sensor gain of 1).
+    """
 
     name: str
     lower: float
@@ -26,16 +35,24 @@ class ParamSpec:
     scale: float
     physical: tuple[float, float]
     source: str
+    off: float = 0.0
 
 
 @dataclass(frozen=True)
 class Effect:
-    """A candidate effect: canonical name, kinds it applies to, its parameters."""
+    """A candidate effect: canonical name, kinds it applies to, its parameters.
+
+    ``change`` and ``presence`` set its :func:`category`; ``seeds`` are its fixed fit starts
+    across the range (a kind adds starts informed by the record).
+    """
 
     name: str
     kinds: tuple[str, ...]
     params: tuple[ParamSpec, ...]
     description: str
+    change: str = "physics"
+    presence: str | None = None
+    seeds: tuple[dict[str, float], ...] = ()
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -46,6 +63,16 @@ class Effect:
 RIG = ("free_decay", "force_displacement")
 LINE = ("line_test",)
 _T2 = "seed Table 2"
+DRIFT = "drift"
+MEASUREMENT = "measurement"
+
+
+def _geom(name: str, low: float, high: float, n: int) -> tuple[dict[str, float], ...]:
+    """Fixed starts log-spaced across a range: a decay that sticks has a cost with many
+    local minima in the friction force (the rest position jumps with it), so a fit from one
+    start finds a minimum near that start; each start costs one simulation."""
+    return tuple({name: float(v)} for v in np.geomspace(low, high, n))
+
 
 _RIG_EFFECTS: tuple[Effect, ...] = (
     Effect(
@@ -53,18 +80,22 @@ _RIG_EFFECTS: tuple[Effect, ...] = (
         RIG,
         (ParamSpec("friction_N", 0.0, 10.0, 0.3, (0.1, 1.0), _T2),),
         "Coulomb friction F sign(ż) (missing or changed)",
+        seeds=({"friction_N": 0.3}, *_geom("friction_N", 0.02, 6.0, 12)),
     ),
     Effect(
         "viscous_damping",
         RIG,
         (ParamSpec("viscous_damping_Ns_per_m", 0.0, 60.0, 3.0, (1.0, 10.0), _T2),),
         "changed viscous damping C",
+        DRIFT,
+        seeds=_geom("viscous_damping_Ns_per_m", 0.3, 50.0, 8),
     ),
     Effect(
         "stiffness",
         RIG,
         (ParamSpec("stiffness_N_per_m", 100.0, 10000.0, 1000.0, (950.0, 1250.0), _T2),),
         "changed spring stiffness K",
+        DRIFT,
     ),
     Effect(
         "preload",
@@ -81,6 +112,7 @@ _RIG_EFFECTS: tuple[Effect, ...] = (
             ),
         ),
         "changed preload P",
+        DRIFT,
     ),
     Effect(
         "end_stop",
@@ -97,6 +129,7 @@ _RIG_EFFECTS: tuple[Effect, ...] = (
             ),
         ),
         "end stop at S with stiffness K_B (missing or moved)",
+        presence="end_stop_stiffness_N_per_m",
     ),
     Effect(
         "progressive_stiffness",
@@ -112,6 +145,8 @@ _RIG_EFFECTS: tuple[Effect, ...] = (
             ),
         ),
         "hardening spring k3 z³",
+        seeds=_geom("progressive_stiffness_N_per_m3", 1e5, 5e5, 2)
+        + _geom("progressive_stiffness_N_per_m3", 1e4, 1e7, 7),
     ),
     Effect(
         "quadratic_damping",
@@ -127,9 +162,16 @@ _RIG_EFFECTS: tuple[Effect, ...] = (
             ),
         ),
         "quadratic (velocity-squared) damping c2 ż|ż|",
+        seeds=(
+            {"quadratic_damping_Ns2_per_m2": 5.0},
+            {"quadratic_damping_Ns2_per_m2": 30.0},
+            *_geom("quadratic_damping_Ns2_per_m2", 1.0, 400.0, 7),
+        ),
     ),
 )
 
+#: line-test effects that change a value the base model has (the others are options)
+_LINE_DRIFT = ("viscous_damping", "stiffness")
 #: line-test name -> (dotted parameter path, fit bounds, scale, physical range, source)
 _LINE_SPECS: dict[str, tuple[str, float, float, float, tuple[float, float], str]] = {
     "aero_uplift": (
@@ -186,7 +228,13 @@ _LINE_SPECS: dict[str, tuple[str, float, float, float, tuple[float, float], str]
 
 def _line_effects() -> tuple[Effect, ...]:
     return tuple(
-        Effect(name, LINE, (ParamSpec(path, lo, hi, sc, phys, src),), f"line test: {path}")
+        Effect(
+            name,
+            LINE,
+            (ParamSpec(path, lo, hi, sc, phys, src),),
+            f"line test: {path}",
+            DRIFT if name in _LINE_DRIFT else "physics",
+        )
         for name, (path, lo, hi, sc, phys, src) in _LINE_SPECS.items()
     )
 
@@ -208,12 +256,14 @@ def effect(name: str, kind: str) -> Effect:
 
 
 def category(effect_: Effect, base: dict[str, float]) -> str:
-    """``parameter_drift`` when the base model already has the option on, else ``missing_physics``.
+    """``measurement``, ``parameter_drift`` or ``missing_physics``, as the effect declares.
 
-    An end stop counts as present when its stiffness is non-zero; friction, hardening and
-    quadratic damping when their coefficient is non-zero; K, C and P are always drift.
+    A ``physics`` effect is drift when the base model already has the option on: its
+    ``presence`` parameter (default its first) is non-zero in ``base``.
     """
-    key = {"end_stop": "end_stop_stiffness_N_per_m"}.get(effect_.name, effect_.params[0].name)
-    if effect_.name in ("stiffness", "viscous_damping", "preload"):
+    if effect_.change == MEASUREMENT:
+        return MEASUREMENT
+    if effect_.change == DRIFT:
         return "parameter_drift"
+    key = effect_.presence or effect_.params[0].name
     return "parameter_drift" if base.get(key, 0.0) != 0.0 else "missing_physics"

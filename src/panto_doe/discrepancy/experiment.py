@@ -13,6 +13,7 @@ YAML), their columns and units, the test conditions and the base model::
                  friction_N: 0}
     refit: [stiffness_N_per_m]                 # optional, default none
     sensor: {bias_fraction: 0.01, drift_fraction: 0.01}   # optional sensor accuracy
+    tolerance: {preload_N: 0.1}                # optional accuracy of base values (fraction)
 
 For ``line_test`` the base model is ``model: {parameter_set: NAME, overrides: {...}}`` and the
 runs are ``runs: [{data: a.csv, speed_kmh: 200}, ...]`` (or ``data`` + ``speed_kmh``), with
@@ -70,7 +71,11 @@ _TOP_KEYS = {
     "conditions",
     "description",
     "truth",
+    "tolerance",
 }
+#: Allowed declared accuracy of a base value, as a fraction of it: above 0 and at most 1
+#: (an accuracy of ±100 % declares no value at all).
+TOLERANCE_RANGE = (0.0, 1.0)
 
 
 #: Allowed sensor accuracies (bias, drift) as fractions of the measured range: more than
@@ -118,6 +123,7 @@ class Experiment:
     sensor: SensorPrior = SensorPrior()
     conditions: dict[str, object] = field(default_factory=dict)
     suspension_given: tuple[str, ...] = ()
+    tolerance: dict[str, float] = field(default_factory=dict)
 
 
 def _err(path: Path, fieldname: str, value: object, message: str, allowed: str) -> InputError:
@@ -152,6 +158,30 @@ def _sensor_fraction(path: Path, fieldname: str, value: object) -> float:
             "bias and drift could absorb the effects the workflow looks for",
         )
     return number
+
+
+def tolerances(path: Path, raw: dict, names: tuple[str, ...]) -> dict[str, float]:
+    """The ``tolerance:`` block: declared accuracy per base value, a fraction of it in
+    (0, 1] (default :data:`panto_doe.discrepancy.case.DEFAULT_TOLERANCE` for the others)."""
+    block = _mapping(path, "tolerance", raw.get("tolerance", {}) or {})
+    out = {}
+    low, high = TOLERANCE_RANGE
+    for key, value in block.items():
+        if key not in names:
+            raise _err(
+                path, f"tolerance.{key}", value, unknown_field_message(key, names), ", ".join(names)
+            )
+        number = _number(path, f"tolerance.{key}", value)
+        if not low < number <= high:
+            raise _err(
+                path,
+                f"tolerance.{key}",
+                value,
+                "tolerance out of range",
+                f"{low:g} < x ≤ {high:g}: a fraction of the base value",
+            )
+        out[str(key)] = number
+    return out
 
 
 def _mapping(path: Path, fieldname: str, value: object) -> dict:
@@ -495,4 +525,5 @@ def _experiment(path: Path, raw: object) -> Experiment:
         parameter_set=raw.get("parameter_set"),
         refit=tuple(refit),
         sensor=sensor,
+        tolerance=tolerances(path, raw, SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS),
     )

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from panto_doe.discrepancy import measurement
 from panto_doe.discrepancy.effects import ParamSpec
 
 
@@ -74,6 +75,19 @@ class Problem:
         if self.record_time is None:
             t_of = [self.t[self.channel == c] for c in np.unique(self.channel)]
             self.record_time = np.array([(np.mean(tc), np.ptp(tc)) for tc in t_of])
+        self._last: tuple[tuple, np.ndarray] | None = None
+
+    def output(self, values: dict[str, float]) -> np.ndarray:
+        """The record the model predicts: ``predict`` of the base values updated by
+        ``values``, seen through the measurement chain (:mod:`.measurement`).
+
+        The last prediction is kept: a measurement-chain fit changes no simulated value.
+        """
+        own, chain = measurement.split({**self.base, **values})
+        key = tuple(sorted(own.items()))
+        if self._last is None or self._last[0] != key:
+            self._last = (key, self.predict(own))
+        return measurement.apply_chain(chain, self.t, self._last[1], self.channel)
 
 
 def noise_std(y: np.ndarray) -> float:
@@ -169,7 +183,7 @@ def _project(problem: Problem, r: np.ndarray, mask: np.ndarray):
 
 
 def _residual_vector(problem, values, mask):
-    pred = problem.predict({**problem.base, **values})
+    pred = problem.output(values)
     if not np.all(np.isfinite(pred)):
         return None
     raw = problem.y - pred

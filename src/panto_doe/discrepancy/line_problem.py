@@ -21,6 +21,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from panto_doe.discrepancy.case import Case, refit_specs
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fitting import Problem
@@ -199,10 +200,8 @@ def aero_uplift_seed(exp: Experiment, problem: Problem) -> float:
     return float(problem.base[AERO_PATH] + np.dot(total, v2) / np.dot(v2, v2))
 
 
-def line_case(exp: Experiment):
+def line_case(exp: Experiment) -> Case:
     """The workflow's Case for a line test."""
-    from panto_doe.discrepancy.workflow import Case, _refit_specs
-
     problem = line_problem(exp)
     library = effects_for("line_test")
     fp = line_fingerprint(exp, problem)
@@ -226,7 +225,7 @@ def line_case(exp: Experiment):
         problem,
         library,
         seeds_of,
-        _refit_specs(exp, exp.refit),
+        refit_specs(exp.path, exp.refit),
         fp,
         {name: name for name in problem.base},
         max_nfev=LINE_MAX_NFEV,

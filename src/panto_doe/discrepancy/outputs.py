@@ -15,6 +15,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import yaml
 
+from panto_doe.discrepancy import measurement
+from panto_doe.discrepancy.effects import MEASUREMENT
 from panto_doe.io import atomic_write_bytes, atomic_write_text
 
 FIGURES = ("comparison.png", "residual_fingerprint.png", "candidate_ranking.png")
@@ -130,6 +132,28 @@ def _values(values: dict, units: dict) -> str:
     return ", ".join(f"{k} = {_sig(v, units.get(k, ''))}" for k, v in values.items()) or "–"
 
 
+#: What the disagreement is not, when a sensor effect explains it, per kind.
+MECHANISM = {
+    "free_decay": "suspension",
+    "force_displacement": "suspension",
+    "line_test": "pantograph",
+    "driven": "mechanism",
+}
+
+
+def _chain_text(fitted: dict[str, float]) -> str:
+    """A sensor effect's fitted values in words (corner frequency of a low-pass)."""
+    parts = []
+    for name, value in fitted.items():
+        if name in (measurement.LOWPASS, measurement.LOWPASS2):
+            parts.append(f"corner {measurement.corner_Hz(value):.4g} Hz (τ = {value:.4g} s)")
+        elif name == measurement.DELAY:
+            parts.append(f"delay {value * 1e3:.4g} ms")
+        elif name == measurement.GAIN:
+            parts.append(f"gain {value:.4g}")
+    return ", ".join(parts)
+
+
 def verdict_sentence(summary: dict) -> str:
     """The verdict in one sentence (plain text), with 4 significant digits and units."""
     units = summary.get("parameter_units", {})
@@ -143,16 +167,28 @@ def verdict_sentence(summary: dict) -> str:
         fitted = ", ".join(
             f"{k} = {v:.4g} {units.get(k, '')}".strip() for k, v in summary["fitted"].items()
         )
+        if summary["category"] == MEASUREMENT:
+            return (
+                f"Explained by the measurement chain: {summary['named_effect']} — "
+                f"{_chain_text(summary['fitted'])}; the disagreement is the sensor, not the "
+                f"{MECHANISM.get(summary['kind'], 'mechanism')}; ΔBIC {best['delta_bic']:.4g}; "
+                f"{gap}."
+            )
+        drift = "".join(
+            f"; {k} drifted {d['relative_change']:+.2%} (within its ±{d['tolerance']:.0%} "
+            "tolerance: parameter_drift)"
+            for k, d in summary.get("parameter_drift", {}).items()
+        )
         return (
             f"Explained: {summary['named_effect']} ({summary['category']}) is missing from the "
-            f"base model — fitted {fitted}; ΔBIC {best['delta_bic']:.4g}; {gap}."
+            f"base model — fitted {fitted}{drift}; ΔBIC {best['delta_bic']:.4g}; {gap}."
         )
     if summary["verdict"] == "unexplained":
-        return (
-            f"Unexplained: the residual is structured but no library effect closes 80 % of it "
-            f"(best {summary['best_candidate']}, closes {summary['systematic_closure'] or 0:.0%}"
-            f"); {gap}."
+        why = "; ".join(summary.get("notes", [])[:1]) or (
+            f"no library effect closes 80 % of it (best {summary['best_candidate']}, closes "
+            f"{summary['systematic_closure'] or 0:.0%})"
         )
+        return f"Unexplained: the residual is structured and no effect is named — {why}; {gap}."
     return f"Nothing missing: no candidate pays ΔBIC ≤ −{summary['margins']['delta_bic']:g}; {gap}."
 
 

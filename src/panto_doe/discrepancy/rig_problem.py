@@ -222,20 +222,9 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
     return force_displacement_fingerprint(z, v, problem.y)
 
 
-#: Fixed starts across the fit range of the one-parameter effects (log-spaced): a decay
-#: that sticks has a cost with many local minima in the friction force (the rest position
-#: jumps with it), so a fit from one start finds a minimum near that start. Each start
-#: costs one simulation; the descent starts from the best.
-RANGE_STARTS = {
-    "friction": ("friction_N", np.geomspace(0.02, 6.0, 12)),
-    "viscous_damping": ("viscous_damping_Ns_per_m", np.geomspace(0.3, 50.0, 8)),
-    "quadratic_damping": ("quadratic_damping_Ns2_per_m2", np.geomspace(1.0, 400.0, 7)),
-    "progressive_stiffness": ("progressive_stiffness_N_per_m3", np.geomspace(1e4, 1e7, 7)),
-}
-
-
 def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
-    """Start values per effect: from the fingerprint, plus fixed starts across the range.
+    """Start values per effect informed by the fingerprint (the effects' own fixed starts
+    across the range, :attr:`Effect.seeds`, are added by the search).
 
     Free decay: Coulomb friction removes 2F/K of amplitude per half cycle (linear
     envelope); viscous damping gives an exponential envelope of rate C/(2m); the frequency
@@ -255,7 +244,7 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     z_low = fp.get("equilibrium_m", 0.0) if exp.kind == "free_decay" else 0.1 * z_max
     s_grid = np.linspace(z_low, z_max, 8)[1:-1]
     seeds: dict[str, list[dict[str, float]]] = {
-        "friction": [{"friction_N": 0.3}],
+        "friction": [],
         "viscous_damping": [{"viscous_damping_Ns_per_m": base["viscous_damping_Ns_per_m"] + 1}],
         "stiffness": [{"stiffness_N_per_m": k}],
         "preload": [{"preload_N": base["preload_N"]}],
@@ -263,14 +252,6 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
             {"end_stop_distance_m": float(s), "end_stop_stiffness_N_per_m": kb}
             for s in s_grid
             for kb in (3 * k, 8 * k)
-        ],
-        "progressive_stiffness": [
-            {"progressive_stiffness_N_per_m3": 1e5},
-            {"progressive_stiffness_N_per_m3": 5e5},
-        ],
-        "quadratic_damping": [
-            {"quadratic_damping_Ns2_per_m2": 5.0},
-            {"quadratic_damping_Ns2_per_m2": 30.0},
         ],
     }
     if exp.kind == "free_decay" and fp.get("envelope") not in (None, "none"):
@@ -295,6 +276,4 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
                     "end_stop_stiffness_N_per_m": max(fp["slope_high_N_per_m"], k),
                 }
             )
-    for name, (param, values) in RANGE_STARTS.items():  # after the informed seeds
-        seeds[name].extend({param: float(v)} for v in values)
-    return lambda eff: seeds[eff.name]
+    return lambda eff: seeds.get(eff.name, [])

@@ -41,13 +41,17 @@ R. E. Kass, A. E. Raftery, "Bayes factors", J. Am. Stat. Assoc. 90 (1995) 773–
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from panto_doe.discrepancy.effects import Effect, ParamSpec, category
+from panto_doe.discrepancy.case import DEFAULT_TOLERANCE
+from panto_doe.discrepancy.effects import DRIFT, MEASUREMENT, Effect, ParamSpec, category
 from panto_doe.discrepancy.fitting import FitResult, Problem, delta_bic, evaluate, fit
+from panto_doe.discrepancy.plausibility import structure_at_dominant_frequency
 
 DELTA_BIC_MARGIN = 10.0
 MIN_SYSTEMATIC_CLOSURE = 0.8
@@ -81,6 +85,10 @@ class Candidate:
     gap_after: float
     category: str
     held_back_ratio: float | None = None
+    #: why its fitted values are physically implausible ("" when they are plausible)
+    objection: str = ""
+    #: base values changed within their declared accuracy, reported beside the named effect
+    drift: dict = field(default_factory=dict)
 
 
 @dataclass
@@ -174,6 +182,21 @@ def _partners_pay(pair: Candidate, partners: tuple[Candidate, Candidate]) -> boo
     return all(delta_bic(pair.result, s.result) <= -DELTA_BIC_MARGIN for s in partners)
 
 
+@dataclass(frozen=True)
+class Settings:
+    """How the search fits: ``max_nfev`` and ``tol`` of each fit (fitting.fit), every pair
+    or forward selection (``all_pairs``), finalists of forward selection."""
+
+    max_nfev: int = 30
+    all_pairs: bool = True
+    n_pair_finalists: int = N_PAIR_FINALISTS
+    tol: float = 1e-8
+
+
+def _candidate(problem: Problem, name, effects, result: FitResult, null: FitResult, cat: str):
+    return Candidate(name, effects, result, delta_bic(result, null), nrmse(problem, result), cat)
+
+
 def _converge_single(
     problem: Problem,
     single: Candidate,
@@ -182,20 +205,88 @@ def _converge_single(
     null: FitResult,
     max_nfev: int,
     tol: float,
-) -> None:
-    """Refit a single from the pair's estimate of its parameters; keep the better fit.
+) -> Candidate:
+    """The single refitted from the pair's estimate of its parameters, when that is better.
 
     A pair's fit starts from several combinations and may converge where the single did
-    not; the pair's estimate of the single's own parameters is then the better start. The
-    single is updated in place (its ranking and ΔBIC too) when that fit is better.
+    not; the pair's estimate of the single's own parameters is then the better start.
+    Returns a new candidate (or ``single`` itself when the refit is not better).
     """
     specs = _specs(single.effects, refit)
     start = {s.name: pair.result.values[s.name] for s in specs}
     res = fit(problem, specs, [start], max_nfev=max_nfev, tol=tol)
-    if res.rss < single.result.rss:
-        single.result = res
-        single.delta_bic = delta_bic(res, null)
-        single.gap_after = nrmse(problem, res)
+    if res.rss >= single.result.rss:
+        return single
+    return dataclasses.replace(
+        single, result=res, delta_bic=delta_bic(res, null), gap_after=nrmse(problem, res)
+    )
+
+
+def _fit_singles(problem, library, seeds_of, refit, null, opt: Settings) -> list[Candidate]:
+    """Every effect of the library fitted alone (with the refits), best first."""
+    out = []
+    for eff in library:
+        specs = _specs((eff,), refit)
+        starts = _starts(specs, [*seeds_of(eff), *eff.seeds], problem.base)
+        res = fit(problem, specs, starts, max_nfev=opt.max_nfev, tol=opt.tol)
+        out.append(_candidate(problem, eff.name, (eff,), res, null, category(eff, problem.base)))
+    return sorted(out, key=lambda c: c.delta_bic)
+
+
+def _fit_pair(problem, a, b, seeds_of, refit, null_start, null, opt: Settings) -> Candidate:
+    """A pair fitted from each single's estimate and seeds combined with the other's (every
+    combination costs one evaluation, the fit descends from the best two)."""
+    effs = a.effects + b.effects
+    specs = _specs(effs, refit)
+    own_a = [a.result.values, *seeds_of(a.effects[0]), *a.effects[0].seeds]
+    own_b = [b.result.values, *seeds_of(b.effects[0]), *b.effects[0].seeds]
+    combos = [{**null_start, **sa, **sb} for sa in own_a for sb in own_b]
+    starts = _starts(specs, combos[:MAX_PAIR_STARTS], problem.base)
+    res = fit(problem, specs, starts, max_nfev=opt.max_nfev, tol=opt.tol)
+    cat = "+".join(sorted({a.category, b.category}))
+    return _candidate(problem, f"{a.name}+{b.name}", effs, res, null, cat)
+
+
+def _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt: Settings):
+    """Pairs of the pool (:func:`_pair_pool`), each ranked only when each partner pays for
+    itself against the final singles (a single is refitted from a paying pair's estimate,
+    :func:`_converge_single`). Returns (singles, pairs), new candidates, inputs untouched.
+
+    Two measurement-chain effects are not paired: one element of the chain already names
+    the sensor.
+    """
+    n_final = opt.n_pair_finalists + (
+        1 if _closure(problem, null, singles[0].result) < MIN_SYSTEMATIC_CLOSURE else 0
+    )
+    current = {c.name: c for c in singles}
+    fitted = []
+    for a, b in _pair_pool(singles, opt.all_pairs, n_final):
+        if a.category == b.category == MEASUREMENT:
+            continue
+        pair = _fit_pair(
+            problem, current[a.name], current[b.name], seeds_of, refit, null_start, null, opt
+        )
+        if _partners_pay(pair, (current[a.name], current[b.name])):
+            for name in (a.name, b.name):
+                current[name] = _converge_single(
+                    problem, current[name], pair, refit, null, opt.max_nfev, opt.tol
+                )
+        fitted.append((pair, a.name, b.name))
+    pairs = [
+        p
+        if _partners_pay(p, (current[x], current[y]))
+        else dataclasses.replace(
+            p,
+            delta_bic=float("nan"),  # a partner does not pay for itself: not ranked
+        )
+        for p, x, y in fitted
+    ]
+    return sorted(current.values(), key=lambda c: c.delta_bic), pairs
+
+
+def _closure(problem: Problem, null: FitResult, result: FitResult) -> float:
+    """Share of the null's systematic residual a fit removes."""
+    return 1.0 - systematic(problem, result) / max(systematic(problem, null), 1e-300)
 
 
 def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: float) -> str:
@@ -220,111 +311,162 @@ def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: 
     return ""
 
 
+def _seek_pairs(problem: Problem, best: FitResult) -> bool:
+    """Structure left by the best single: a resolvable systematic residual, or one that is
+    not white (τ_int > 2) even when its variance excess is below what the noise estimate
+    resolves."""
+    floor = noise_resolution(problem.y.size) * _noise(problem)
+    return systematic(problem, best) > floor or best.n_eff < STRUCTURED_NEFF_SHARE * best.n
+
+
+def _is_physical(c: Candidate) -> bool:
+    return any(e.change != MEASUREMENT for e in c.effects)
+
+
+def _with_objection(c: Candidate, plausible: Callable[[dict[str, float]], str]) -> Candidate:
+    """The candidate with the reason its fitted values are implausible (physical ones)."""
+    why = plausible(c.result.values) if _is_physical(c) else ""
+    return dataclasses.replace(c, objection=why) if why else c
+
+
+def _drift_partner(c: Candidate, base: dict[str, float], tolerance: dict[str, float]):
+    """A pair whose one partner is a base value changed within its declared accuracy: the
+    other effect, named, with that change reported as ``drift`` beside it (None otherwise).
+    """
+    if len(c.effects) != 2:
+        return None
+
+    def within(p: ParamSpec) -> bool:
+        b = base.get(p.name, 0.0)
+        tol = tolerance.get(p.name, DEFAULT_TOLERANCE)
+        return b != 0.0 and abs(c.result.values[p.name] - b) <= tol * abs(b)
+
+    drift = [e for e in c.effects if e.change == DRIFT and all(map(within, e.params))]
+    if len(drift) != 1:
+        return None
+    named = next(e for e in c.effects if e is not drift[0])
+    changes = {
+        p.name: {
+            "base": base[p.name],
+            "fitted": c.result.values[p.name],
+            "relative_change": c.result.values[p.name] / base[p.name] - 1.0,
+            "tolerance": tolerance.get(p.name, DEFAULT_TOLERANCE),
+        }
+        for p in drift[0].params
+    }
+    return dataclasses.replace(c, name=named.name, category=category(named, base), drift=changes)
+
+
 def search(
     problem: Problem,
     library: tuple[Effect, ...],
-    seeds_of,
+    seeds_of: Callable[[Effect], list[dict[str, float]]],
     refit: tuple[ParamSpec, ...],
     max_nfev: int = 30,
     all_pairs: bool = True,
     n_pair_finalists: int = N_PAIR_FINALISTS,
     tol: float = 1e-8,
+    plausible: Callable[[dict[str, float]], str] = lambda values: "",
+    tolerance: dict[str, float] | None = None,
 ) -> SearchOutcome:
     """Run the decision rule of the module docstring on one problem.
 
-    ``seeds_of(effect)`` returns a list of start dicts for the effect's parameters;
-    ``max_nfev`` bounds each fit and ``tol`` is its relative tolerance (fitting.fit);
-    ``all_pairs`` fits every pair of singles when pairs are sought, not only those of
-    forward selection (:func:`_pair_pool`; line tests, where one evaluation is a
-    full-model run, switch it off).
+    ``seeds_of(effect)`` returns start dicts for the effect's parameters (added to the
+    effect's own :attr:`Effect.seeds`); ``max_nfev`` bounds each fit and ``tol`` is its
+    relative tolerance (fitting.fit); ``all_pairs`` fits every pair of singles when pairs
+    are sought, not only those of forward selection (:func:`_pair_pool`; line tests, where
+    one evaluation is a full-model run, switch it off). ``plausible(values)`` says why
+    fitted values are physically implausible (or ""); ``tolerance`` is the declared
+    accuracy of base values (:func:`_drift_partner`).
     """
+    opt = Settings(max_nfev, all_pairs, n_pair_finalists, tol)
     null_start = {p.name: problem.base[p.name] for p in refit}
     null = fit(problem, list(refit), [null_start], max_nfev=max_nfev, tol=tol)
-    gap_before = nrmse(problem, null)
-    candidates = []
-    for eff in library:
-        specs = _specs((eff,), refit)
-        starts = _starts(specs, seeds_of(eff), problem.base)
-        res = fit(problem, specs, starts, max_nfev=max_nfev, tol=tol)
-        candidates.append(
-            Candidate(
-                eff.name,
-                (eff,),
-                res,
-                delta_bic(res, null),
-                nrmse(problem, res),
-                category(eff, problem.base),
-            )
-        )
-    singles = sorted(candidates, key=lambda c: c.delta_bic)
+    singles = _fit_singles(problem, library, seeds_of, refit, null, opt)
+    pairs: list[Candidate] = []
+    if _seek_pairs(problem, singles[0].result):
+        singles, pairs = _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt)
+    candidates = [_with_objection(c, plausible) for c in singles + pairs]
+    outcome = _decide(problem, null, candidates, refit, null_start, opt)
+    if outcome.verdict == "explained":
+        named = _drift_partner(outcome.chosen, problem.base, tolerance or {})
+        if named is not None:
+            outcome = dataclasses.replace(outcome, chosen=named)
+    return outcome
+
+
+def _nothing_missing(problem: Problem, null: FitResult, candidates, notes=None) -> SearchOutcome:
+    notes = list(notes or [])
     sys_before = systematic(problem, null)
-    floor = noise_resolution(problem.y.size) * _noise(problem)
-
-    def closure(result: FitResult) -> float:
-        return 1.0 - systematic(problem, result) / max(sys_before, 1e-300)
-
-    def nothing_missing(notes: list[str]) -> SearchOutcome:
-        return SearchOutcome("nothing_missing", null, candidates, None, gap_before, None, notes)
-
-    best_single = singles[0].result
-    # structure left: a resolvable systematic residual, or one that is not white (τ_int > 2)
-    # even when its variance excess is below what the noise estimate resolves
-    seek_pairs = (
-        systematic(problem, best_single) > floor
-        or best_single.n_eff < STRUCTURED_NEFF_SHARE * best_single.n
-    )
-    n_final = n_pair_finalists + (1 if closure(best_single) < MIN_SYSTEMATIC_CLOSURE else 0)
-    pairs = _pair_pool(singles, all_pairs, n_final) if seek_pairs else []
-    judged: list[tuple[Candidate, tuple[Candidate, Candidate]]] = []
-    for a, b in pairs:
-        effs = a.effects + b.effects
-        specs = _specs(effs, refit)
-        # each single's estimate and seeds, combined with the other's; every combination
-        # costs one evaluation, the fit descends from the best two
-        own_a = [a.result.values, *seeds_of(a.effects[0])]
-        own_b = [b.result.values, *seeds_of(b.effects[0])]
-        combos = [{**null_start, **sa, **sb} for sa in own_a for sb in own_b]
-        starts = _starts(specs, combos[:MAX_PAIR_STARTS], problem.base)
-        res = fit(problem, specs, starts, max_nfev=max_nfev, tol=tol)
-        pair = Candidate(
-            f"{a.name}+{b.name}",
-            effs,
-            res,
-            delta_bic(res, null),
-            nrmse(problem, res),
-            "+".join(sorted({a.category, b.category})),
+    if not notes and sys_before > _noise(problem):
+        notes.append(
+            f"no candidate pays, yet the residual has a systematic part of "
+            f"{sys_before / _noise(problem):.1f} × the white-noise level: if the "
+            "sensor noise is white, something outside the library is missing"
         )
-        if _partners_pay(pair, (a, b)):
-            for single in (a, b):
-                _converge_single(problem, single, pair, refit, null, max_nfev, tol)
-        judged.append((pair, (a, b)))
-        candidates.append(pair)
-    for pair, partners in judged:  # against the final singles (a later pair may refit them)
-        if not _partners_pay(pair, partners):
-            pair.delta_bic = float("nan")  # a partner does not pay for itself: not ranked
-    ranked = sorted([c for c in candidates if np.isfinite(c.delta_bic)], key=lambda c: c.delta_bic)
-    best = ranked[0] if ranked else None
-    if best is None or best.delta_bic > -DELTA_BIC_MARGIN:
-        notes = []
-        if sys_before > _noise(problem):
-            notes.append(
-                f"no candidate pays, yet the residual has a systematic part of "
-                f"{sys_before / _noise(problem):.1f} × the white-noise level: if the "
-                "sensor noise is white, something outside the library is missing"
-            )
-        return nothing_missing(notes)
-    specs = _specs(best.effects, refit)
-    best.held_back_ratio = _held_back(
-        problem, specs, best.result.values, list(refit), null_start, max_nfev, tol
+    return SearchOutcome(
+        "nothing_missing", null, candidates, None, nrmse(problem, null), None, notes
     )
-    if best.held_back_ratio >= 1.0:
-        return nothing_missing([f"{best.name} passed ΔBIC but did not predict held-back blocks"])
-    closed = closure(best.result)
-    if sys_before <= floor:
+
+
+def _plausible_best(ranked: list[Candidate]) -> tuple[Candidate, list[str]] | None:
+    """The best candidate with plausible values, unless an implausible one beats it by the
+    ΔBIC margin (the data then prefer a description no real mechanism has: None)."""
+    best = ranked[0]
+    if not best.objection:
+        return best, []
+    alt = next((c for c in ranked if not c.objection), None)
+    if alt is None or alt.delta_bic - best.delta_bic >= DELTA_BIC_MARGIN:
+        return None
+    return alt, [f"{best.name} set aside (implausible: {best.objection})"]
+
+
+def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> SearchOutcome:
+    """The verdict from the scored candidates (module docstring, rules 2, 3, 5 and the
+    plausibility checks of :mod:`panto_doe.discrepancy.plausibility`)."""
+    ranked = sorted([c for c in candidates if np.isfinite(c.delta_bic)], key=lambda c: c.delta_bic)
+    if not ranked or ranked[0].delta_bic > -DELTA_BIC_MARGIN:
+        return _nothing_missing(problem, null, candidates)
+    gap_before = nrmse(problem, null)
+    picked = _plausible_best(ranked)
+    if picked is None:
+        best = ranked[0]
+        note = f"{best.name} fits best but is physically implausible: {best.objection}"
+        closed = _closure(problem, null, best.result)
+        return SearchOutcome("unexplained", null, candidates, best, gap_before, closed, [note])
+    best, notes = picked
+    ratio = _held_back(
+        problem,
+        _specs(best.effects, refit),
+        best.result.values,
+        list(refit),
+        null_start,
+        opt.max_nfev,
+        opt.tol,
+    )
+    best = dataclasses.replace(best, held_back_ratio=ratio)
+    candidates = [best if c.name == best.name else c for c in candidates]
+    if ratio >= 1.0:
+        return _nothing_missing(
+            problem,
+            null,
+            candidates,
+            [f"{best.name} passed ΔBIC but did not predict held-back blocks"],
+        )
+    closed = _closure(problem, null, best.result)
+    floor = noise_resolution(problem.y.size) * _noise(problem)
+    if systematic(problem, null) <= floor:
         # no resolvable gap to begin with: the evidence must also say which effect
         why = _unresolved_gap_objection(best, ranked, closed)
         if why:
-            return nothing_missing([f"{best.name} passed ΔBIC but {why}"])
+            return _nothing_missing(
+                problem, null, candidates, [f"{best.name} passed ΔBIC but {why}"]
+            )
     resolved = systematic(problem, best.result) <= floor
     verdict = "explained" if closed >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
-    return SearchOutcome(verdict, null, candidates, best, gap_before, float(closed))
+    if verdict == "explained" and _is_physical(best):
+        why = structure_at_dominant_frequency(problem.t, best.result.residual, problem.y)
+        if why:
+            verdict = "unexplained"
+            notes.append(f"{best.name} is not named: {why}")
+    return SearchOutcome(verdict, null, candidates, best, gap_before, float(closed), notes)

@@ -91,13 +91,6 @@ def draw_truth(
     return base_for_truth, truth
 
 
-def base_for(scenario: Scenario) -> RigSuspension:
-    """The base model the workflow is given: no end stop when an end stop is hidden."""
-    if "end_stop" in scenario.effects:
-        return dataclasses.replace(BASE, end_stop_stiffness_N_per_m=0.0)
-    return BASE
-
-
 def _noise(n: int, level: float, coloured: bool, rng: np.random.Generator) -> np.ndarray:
     white = rng.normal(0.0, level, n)
     if not coloured:

@@ -12,16 +12,20 @@ output folder and returns the JSON content.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from panto_doe.discrepancy import outputs
-from panto_doe.discrepancy.effects import LIBRARY, Effect, ParamSpec, effects_for
+from panto_doe.discrepancy.case import Case, refit_specs
+from panto_doe.discrepancy.driven import driven_case
+from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import Experiment, load_experiment
-from panto_doe.discrepancy.fingerprints import residual_fingerprint
+from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz, residual_fingerprint
 from panto_doe.discrepancy.fitting import FitResult, Problem
+from panto_doe.discrepancy.line_problem import line_case
+from panto_doe.discrepancy.measurement import measurement_effects
+from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_problem import rig_fingerprint, rig_problem, rig_seeds
 from panto_doe.discrepancy.search import (
     DELTA_BIC_MARGIN,
@@ -30,7 +34,6 @@ from panto_doe.discrepancy.search import (
     raw_nrmse,
     search,
 )
-from panto_doe.errors import InputError
 from panto_doe.model.parameters import load_parameter_set
 
 GAP_DEFINITION = (
@@ -49,52 +52,22 @@ HEAD_VS_FRAME_FRICTION = (
 )
 
 
-@dataclass
-class Case:
-    """A kind-specific adapter: problem, library, seeds, refits and the base parameter set."""
-
-    problem: Problem
-    library: tuple[Effect, ...]
-    seeds_of: object
-    refit: tuple[ParamSpec, ...]
-    fingerprint: dict
-    dotted: dict[str, str]
-    max_nfev: int = 30
-    all_pairs: bool = True
-    n_pair_finalists: int = 3
-    tol: float = 1e-8
-    #: kind-specific outputs (``corrected_doc``, ``curves``, ``summary``, ``unit``) of a kind
-    #: that is not a head-suspension rig or line test (driven); None for those
-    hooks: object = None
-
-
-def _refit_specs(exp: Experiment, names: tuple[str, ...]) -> tuple[ParamSpec, ...]:
-    specs = {p.name: p for e in LIBRARY for p in e.params}
-    out = []
-    for name in names:
-        if name not in specs:
-            raise InputError(
-                "parameter cannot be refitted",
-                file=str(exp.path),
-                field="refit",
-                value=name,
-                allowed=", ".join(sorted(specs)),
-            )
-        out.append(specs[name])
-    return tuple(out)
-
-
 def _rig_case(exp: Experiment) -> Case:
     problem = rig_problem(exp)
     fp = rig_fingerprint(exp, problem)
     dotted = {name: f"head_suspension.{name}" for name in problem.base}
+    table = exp.runs[0].table
     return Case(
         problem,
         effects_for(exp.kind),
         rig_seeds(exp, problem, fp),
-        _refit_specs(exp, exp.refit),
+        refit_specs(exp.path, exp.refit),
         fp,
         dotted,
+        plausible=mechanism_checks(
+            table["time_s"].to_numpy(), table["displacement_m"].to_numpy(), problem.base
+        ),
+        tolerance=exp.tolerance,
     )
 
 
@@ -209,28 +182,34 @@ def _curves(
 
 def _build_case(exp: Experiment) -> Case:
     if exp.kind == "driven":
-        from panto_doe.discrepancy.driven import driven_case
-
         return driven_case(exp)
     if exp.kind == "line_test":
-        from panto_doe.discrepancy.line_problem import line_case
-
         return line_case(exp)
     return _rig_case(exp)
 
 
 def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
-    """The decision part alone (no files): the case and the search outcome."""
+    """The decision part alone (no files): the case and the search outcome.
+
+    Every kind's library is extended by the measurement-chain effects
+    (:mod:`panto_doe.discrepancy.measurement`), scaled by the record's dominant period.
+    """
     case = _build_case(exp)
+    p = case.problem
+    first = p.channel == p.channel[0]
+    period = 1.0 / max(dominant_frequency_Hz(p.t[first], p.y[first]), 1e-9)
+    library = case.library + measurement_effects((p.kind,), period)
     return case, search(
-        case.problem,
-        case.library,
+        p,
+        library,
         case.seeds_of,
         case.refit,
         max_nfev=case.max_nfev,
         all_pairs=case.all_pairs,
         n_pair_finalists=case.n_pair_finalists,
         tol=case.tol,
+        plausible=case.plausible,
+        tolerance=case.tolerance,
     )
 
 
@@ -274,8 +253,10 @@ def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> di
             ),
         },
         "notes": list(outcome.notes),
+        "parameter_drift": dict(chosen.drift) if chosen else {},
+        "objections": {c.name: c.objection for c in outcome.candidates if c.objection},
     }
-    if outcome.verdict == "unexplained":
+    if outcome.verdict == "unexplained" and not outcome.notes:
         summary["notes"].append(
             f"best candidate {outcome.chosen.name} closes only "
             f"{outcome.systematic_closure:.0%} of the systematic gap (needs "
@@ -283,6 +264,11 @@ def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> di
         )
     if chosen and any("friction" in e.name for e in chosen.effects):
         summary["notes"].append(HEAD_VS_FRAME_FRICTION)
+    if chosen and chosen.drift:
+        summary["notes"].append(
+            f"{' and '.join(chosen.drift)} changed within the declared accuracy of the base "
+            f"value (tolerance): parameter_drift beside {chosen.name}, not a second effect"
+        )
     if chosen and "parameter_drift" in chosen.category:
         summary["notes"].append(
             f"{chosen.name}: parameter drift (a value of the base model "
@@ -290,8 +276,8 @@ def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> di
         )
     values = _corrected_values(case, outcome)
     p = case.problem
-    base_pred = p.predict({**p.base, **outcome.null.values})
-    corr_pred = p.predict({**p.base, **values})
+    base_pred = p.output(outcome.null.values)
+    corr_pred = p.output(values)
     hooks = case.hooks
     if hooks is not None:
         extra = hooks.summary(p, {**p.base, **outcome.null.values}, values, summary["named_effect"])

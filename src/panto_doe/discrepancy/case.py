@@ -1,0 +1,63 @@
+"""What each kind hands the search: the :class:`Case` (problem, library, seeds, refits).
+
+Defined apart from :mod:`panto_doe.discrepancy.workflow` so that the kinds
+(``rig_problem``, ``line_problem``, ``driven``) build their case without importing the
+workflow that calls them (one-way imports).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from panto_doe.discrepancy.effects import LIBRARY, Effect, ParamSpec
+from panto_doe.discrepancy.fitting import Problem
+from panto_doe.errors import InputError
+
+#: Declared accuracy of a base value when the experiment file states none, as a fraction of
+#: it (assumed: ±5 %, the usual catalogue tolerance of a spring rate, a damper rate or a
+#: preload setting). A fitted change within it is a parameter drift, not a missing effect.
+DEFAULT_TOLERANCE = 0.05
+
+
+@dataclass
+class Case:
+    """A kind-specific adapter: problem, library, seeds, refits and the base parameter set.
+
+    ``plausible(values)`` returns why fitted values are physically implausible for the
+    experiment, or "" (:mod:`panto_doe.discrepancy.plausibility`); ``tolerance`` is the
+    declared accuracy of base values (fraction; others :data:`DEFAULT_TOLERANCE`).
+    """
+
+    problem: Problem
+    library: tuple[Effect, ...]
+    seeds_of: Callable[[Effect], list[dict[str, float]]]
+    refit: tuple[ParamSpec, ...]
+    fingerprint: dict
+    dotted: dict[str, str]
+    max_nfev: int = 30
+    all_pairs: bool = True
+    n_pair_finalists: int = 3
+    tol: float = 1e-8
+    #: kind-specific outputs (``corrected_doc``, ``curves``, ``summary``, ``unit``) of a kind
+    #: that is not a head-suspension rig or line test (driven); None for those
+    hooks: object = None
+    plausible: Callable[[dict[str, float]], str] = lambda values: ""
+    tolerance: dict[str, float] = field(default_factory=dict)
+
+
+def refit_specs(path: object, names: tuple[str, ...]) -> tuple[ParamSpec, ...]:
+    """Fit specs of the base values ``names`` the experiment file ``path`` refits."""
+    specs = {p.name: p for e in LIBRARY for p in e.params}
+    out = []
+    for name in names:
+        if name not in specs:
+            raise InputError(
+                "parameter cannot be refitted",
+                file=str(path),
+                field="refit",
+                value=name,
+                allowed=", ".join(sorted(specs)),
+            )
+        out.append(specs[name])
+    return tuple(out)

@@ -1,0 +1,117 @@
+"""Measurement-chain effects: the sensor between the mechanism and the record (issue 17).
+
+A record is the mechanism's output seen through its sensor. Four candidates, category
+``measurement``, act on the model's output of each channel instead of on its force law, so
+every kind (rig, driven, line test) has them:
+
+- ``sensor_delay``: a pure delay d (``y(t) = ŷ(t − d)``, linear interpolation). It may be
+  negative: the compared channel then leads — the *other* sensor of the record (the
+  imposed displacement, the driving force) lags, or the record's time origin is late.
+- ``sensor_lowpass``: a first-order low-pass ``1 / (1 + τ s)``, corner ``1 / (2π τ)``.
+- ``sensor_lowpass2``: a second-order Butterworth low-pass ``ω² / (s² + √2 ω s + ω²)``,
+  ω = 1/τ, corner ``1 / (2π τ)``; the damping ratio 1/√2 is fixed (the common
+  anti-aliasing design) so that the effect has one parameter, like the first-order one.
+- ``sensor_gain``: a calibration (gain) error g, ``y = g ŷ``.
+
+The low-pass filters model the compared channel's own sensor: the displacement of a free
+decay, the force of a force–displacement test or of inverse dynamics, the position of an
+output-error fit, the contact force of a line test. Filters start in steady state at the
+record's first model value and are discretised exactly for an input linear between samples
+(first-order hold). Bounds and starts scale with the record's dominant period T: delays
+within ±T/2, time constants up to 2T (corners down to 1/(4πT)).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.signal import cont2discrete, lfilter, lfilter_zi
+
+from panto_doe.discrepancy.effects import MEASUREMENT, Effect, ParamSpec
+
+DELAY = "sensor_delay_s"
+LOWPASS = "sensor_lowpass_time_constant_s"
+LOWPASS2 = "sensor_lowpass2_time_constant_s"
+GAIN = "sensor_gain"
+#: Parameter names of the measurement chain (never passed to a kind's simulator).
+NAMES = (DELAY, LOWPASS, LOWPASS2, GAIN)
+_SOURCE = "assumed: bounds from the record's dominant period T"
+
+
+def measurement_effects(kinds: tuple[str, ...], period_s: float) -> tuple[Effect, ...]:
+    """The four sensor effects for a record of dominant period ``period_s``."""
+    p = max(float(period_s), 1e-9)
+    lag = (0.02, 0.05, 0.1, 0.2, 0.4, 0.8)
+
+    def effect(name, spec, seeds, description):
+        return Effect(name, kinds, (spec,), description, MEASUREMENT, seeds=seeds)
+
+    return (
+        effect(
+            "sensor_delay",
+            ParamSpec(DELAY, -0.5 * p, 0.5 * p, 0.02 * p, (-0.5 * p, 0.5 * p), _SOURCE),
+            tuple({DELAY: s * f * p} for f in (0.01, 0.03, 0.1, 0.25) for s in (1.0, -1.0)),
+            "pure delay of the measured channel",
+        ),
+        effect(
+            "sensor_lowpass",
+            ParamSpec(LOWPASS, 0.0, 2.0 * p, 0.05 * p, (0.0, 2.0 * p), _SOURCE),
+            tuple({LOWPASS: f * p} for f in lag),
+            "first-order low-pass of the sensor (fitted corner)",
+        ),
+        effect(
+            "sensor_lowpass2",
+            ParamSpec(LOWPASS2, 0.0, 2.0 * p, 0.05 * p, (0.0, 2.0 * p), _SOURCE),
+            tuple({LOWPASS2: f * p} for f in lag),
+            "second-order (Butterworth) low-pass of the sensor (fitted corner)",
+        ),
+        effect(
+            "sensor_gain",
+            ParamSpec(GAIN, 0.5, 2.0, 0.1, (0.9, 1.1), "assumed: a calibration within ×/÷ 2", 1.0),
+            tuple({GAIN: g} for g in (0.8, 0.95, 1.05, 1.25)),
+            "gain (calibration) error of the sensor",
+        ),
+    )
+
+
+def corner_Hz(time_constant_s: float) -> float:
+    """Corner frequency 1/(2π τ) of a low-pass of time constant τ [Hz] (inf for τ = 0)."""
+    return float(np.inf) if time_constant_s <= 0 else 1.0 / (2.0 * np.pi * time_constant_s)
+
+
+def _lowpass(y: np.ndarray, dt: float, tau: float, order: int) -> np.ndarray:
+    if order == 1:
+        num, den = [1.0], [tau, 1.0]
+    else:
+        num, den = [1.0], [tau * tau, np.sqrt(2.0) * tau, 1.0]
+    b, a, _ = cont2discrete((num, den), dt, method="foh")
+    b = np.atleast_1d(np.squeeze(b))
+    zi = lfilter_zi(b, a) * y[0]
+    return lfilter(b, a, y, zi=zi)[0]
+
+
+def apply_chain(
+    values: dict[str, float], t: np.ndarray, y: np.ndarray, channel: np.ndarray
+) -> np.ndarray:
+    """The model output ``y`` as the sensor records it (parameters absent: unchanged)."""
+    delay = values.get(DELAY, 0.0)
+    taus = ((values.get(LOWPASS, 0.0), 1), (values.get(LOWPASS2, 0.0), 2))
+    if delay == 0.0 and all(tau <= 0.0 for tau, _ in taus) and GAIN not in values:
+        return y
+    out = np.array(y, float)
+    for c in np.unique(channel):
+        idx = np.flatnonzero(channel == c)
+        tc, seg = t[idx], out[idx]
+        dt = float(np.median(np.diff(tc)))
+        for tau, order in taus:
+            if tau > 0.0:
+                seg = _lowpass(seg, dt, tau, order)
+        if delay != 0.0:
+            seg = np.interp(tc - delay, tc, seg)
+        out[idx] = values.get(GAIN, 1.0) * seg
+    return out
+
+
+def split(values: dict[str, float]) -> tuple[dict[str, float], dict[str, float]]:
+    """(the kind's own parameters, the measurement chain's) of a parameter dict."""
+    own = {k: v for k, v in values.items() if k not in NAMES}
+    return own, {k: v for k, v in values.items() if k in NAMES}

@@ -1,0 +1,109 @@
+"""Checks before a physical effect is named (issue 17): plausible values, white residual.
+
+Rules, each with its reason:
+
+- **End stop engaged where the record goes.** A fitted stop at S is a kink: the record must
+  reach beyond S + 5σ̂ and stay below S − 5σ̂ (5σ̂: the level at which fingerprints.py counts
+  an extremum as signal) with at least :data:`MIN_SIDE_SAMPLES` samples each side. A stop
+  the record never passes acts on nothing; one passed everywhere is a changed stiffness
+  plus a constant force, not a stop.
+- **Quadratic damping comparable to the viscous one.** At the record's largest velocity
+  ``c2 |v|max`` must not exceed the viscous C by more than :data:`MAX_QUADRATIC_RATIO`
+  (two orders of magnitude): a c2 that dwarfs C would change the decay from exponential to
+  hyperbolic and a measured envelope shows that directly — a fit that needs it is using
+  c2 to mimic something else (a sensor's phase lag damps an oscillation too).
+- **White residual at the dominant frequency.** The periodogram of the residual in a band of
+  ±:data:`BAND_SHARE` around the record's dominant frequency, against the white level
+  (median ordinate / ln 2, robust to peaks): for a white residual the band mean of b
+  ordinates is Gamma(b, 1/b)-distributed, so the threshold is its 1 − :data:`WHITE_ALPHA`
+  quantile (one false alarm in a thousand white residuals).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from scipy.signal import savgol_filter
+from scipy.stats import gamma
+
+from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz
+from panto_doe.discrepancy.fitting import noise_std
+
+MIN_SIDE_SAMPLES = 20
+ENGAGE_SIGMAS = 5.0
+MAX_QUADRATIC_RATIO = 100.0
+BAND_SHARE = 0.1
+WHITE_ALPHA = 1e-3
+
+
+def _end_stop(values: dict[str, float], position: np.ndarray, sigma: float) -> str:
+    if "end_stop_distance_m" not in values or values.get("end_stop_stiffness_N_per_m") == 0.0:
+        return ""
+    s = values["end_stop_distance_m"]
+    beyond = int(np.sum(position > s + ENGAGE_SIGMAS * sigma))
+    below = int(np.sum(position < s - ENGAGE_SIGMAS * sigma))
+    if min(beyond, below) >= MIN_SIDE_SAMPLES:
+        return ""
+    return (
+        f"end stop at S = {s:.4g} m: the record has {beyond} samples beyond S + 5σ̂ and "
+        f"{below} below S − 5σ̂ (a stop needs {MIN_SIDE_SAMPLES} on each side)"
+    )
+
+
+def _quadratic(values: dict[str, float], base: dict[str, float], v_max: float) -> str:
+    c2 = values.get("quadratic_damping_Ns2_per_m2", 0.0)
+    c = values.get("viscous_damping_Ns_per_m", base.get("viscous_damping_Ns_per_m", 0.0))
+    if c2 <= 0.0 or c <= 0.0 or c2 * v_max <= MAX_QUADRATIC_RATIO * c:
+        return ""
+    return (
+        f"quadratic damping c2 = {c2:.4g} gives {c2 * v_max / c:.3g} × the viscous C = "
+        f"{c:.4g} at the record's {v_max:.3g} m/s (allowed {MAX_QUADRATIC_RATIO:g} ×)"
+    )
+
+
+def mechanism_checks(
+    time_s: np.ndarray, position: np.ndarray, base: dict[str, float]
+) -> Callable[[dict[str, float]], str]:
+    """Plausibility of fitted values on a measured ``position`` record.
+
+    σ̂ from fourth differences (fitting.noise_std); the largest speed from a cubic
+    Savitzky–Golay derivative over 2 % of the record (at least 7 samples), which smooths
+    the noise without flattening the record's motion.
+    """
+    position = np.asarray(position, float)
+    sigma = noise_std(position)
+    window = max(7, int(0.02 * position.size) | 1)
+    dt = float(np.median(np.diff(time_s)))
+    v_max = float(np.max(np.abs(savgol_filter(position, window, 3, deriv=1, delta=dt))))
+
+    def check(values: dict[str, float]) -> str:
+        reasons = [_end_stop(values, position, sigma), _quadratic(values, base, v_max)]
+        return "; ".join(r for r in reasons if r)
+
+    return check
+
+
+def structure_at_dominant_frequency(
+    t: np.ndarray, residual: np.ndarray, measured: np.ndarray
+) -> str:
+    """Why a residual is not white at the measured record's dominant frequency, or ""."""
+    f0 = dominant_frequency_Hz(t, measured)
+    r = np.asarray(residual, float) - np.mean(residual)
+    if f0 <= 0.0 or r.size < 16 or not np.any(r):
+        return ""
+    power = np.abs(np.fft.rfft(r)) ** 2
+    freqs = np.fft.rfftfreq(r.size, float(np.median(np.diff(t))))
+    df = freqs[1]
+    band = np.abs(freqs - f0) <= max(BAND_SHARE * f0, 1.5 * df)
+    white = np.median(power[1:]) / np.log(2.0)
+    b = int(band.sum())
+    ratio = float(np.mean(power[band]) / max(white, 1e-300))
+    threshold = float(gamma.ppf(1.0 - WHITE_ALPHA, b) / b)
+    if ratio <= threshold:
+        return ""
+    return (
+        f"the residual is not white at the dominant frequency {f0:.4g} Hz: its power there is "
+        f"{ratio:.3g} × the white level (threshold {threshold:.3g}, false alarm "
+        f"{WHITE_ALPHA:g} for a white residual)"
+    )
