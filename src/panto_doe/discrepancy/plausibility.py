@@ -12,11 +12,14 @@ Rules, each with its reason:
   (two orders of magnitude): a c2 that dwarfs C would change the decay from exponential to
   hyperbolic and a measured envelope shows that directly — a fit that needs it is using
   c2 to mimic something else (a sensor's phase lag damps an oscillation too).
-- **White residual at the dominant frequency.** The periodogram of the residual in a band of
-  ±:data:`BAND_SHARE` around the record's dominant frequency, against the white level
-  (median ordinate / ln 2, robust to peaks): for a white residual the band mean of b
-  ordinates is Gamma(b, 1/b)-distributed, so the threshold is its 1 − :data:`WHITE_ALPHA`
-  quantile (one false alarm in a thousand white residuals).
+- **White residual at the dominant frequency.** A spectral peak ratio: the mean periodogram
+  ordinate of the residual in a band of ±:data:`BAND_SHARE` around the record's dominant
+  frequency f0, against the mean over its neighbourhood (f0/2 … 2 f0 outside the band). The
+  reference is local because residual noise need not be white over the whole spectrum (the
+  inverse-dynamics filter, the smoothing of an imposed displacement colour it) but is smooth
+  across an octave. With no structure at f0 the ratio of the two means of b and r
+  exponential ordinates is F(2b, 2r)-distributed; the threshold is its 1 − :data:`WHITE_ALPHA`
+  quantile (one false alarm in a thousand residuals without a peak).
 """
 
 from __future__ import annotations
@@ -25,7 +28,7 @@ from collections.abc import Callable
 
 import numpy as np
 from scipy.signal import savgol_filter
-from scipy.stats import gamma
+from scipy.stats import f as f_dist
 
 from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz
 from panto_doe.discrepancy.fitting import noise_std
@@ -94,16 +97,18 @@ def structure_at_dominant_frequency(
         return ""
     power = np.abs(np.fft.rfft(r)) ** 2
     freqs = np.fft.rfftfreq(r.size, float(np.median(np.diff(t))))
-    df = freqs[1]
-    band = np.abs(freqs - f0) <= max(BAND_SHARE * f0, 1.5 * df)
-    white = np.median(power[1:]) / np.log(2.0)
-    b = int(band.sum())
-    ratio = float(np.mean(power[band]) / max(white, 1e-300))
-    threshold = float(gamma.ppf(1.0 - WHITE_ALPHA, b) / b)
+    half = max(BAND_SHARE * f0, 1.5 * freqs[1])
+    band = np.abs(freqs - f0) <= half
+    near = (freqs >= 0.5 * f0) & (freqs <= 2.0 * f0) & ~band & (freqs > 0)
+    b, n_ref = int(band.sum()), int(near.sum())
+    if n_ref < 2:
+        return ""
+    ratio = float(np.mean(power[band]) / max(np.mean(power[near]), 1e-300))
+    threshold = float(f_dist.ppf(1.0 - WHITE_ALPHA, 2 * b, 2 * n_ref))
     if ratio <= threshold:
         return ""
     return (
         f"the residual is not white at the dominant frequency {f0:.4g} Hz: its power there is "
-        f"{ratio:.3g} × the white level (threshold {threshold:.3g}, false alarm "
-        f"{WHITE_ALPHA:g} for a white residual)"
+        f"{ratio:.3g} × that of the neighbouring octave (threshold {threshold:.3g}, false "
+        f"alarm {WHITE_ALPHA:g} without a peak)"
     )

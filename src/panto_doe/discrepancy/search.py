@@ -168,13 +168,20 @@ def _pair_pool(
     among the ``n_final`` best singles. A partner whose effect alone is masked by the
     other's (a dropper term beside missing catenary damping fits to nearly nothing alone)
     ranks anywhere among the singles, so it is only found by pairing it with the best.
+
+    The measurement chain enters pairs through its best element only (the chain's effects
+    are near-alternative descriptions of one lag, and one names the sensor), and only with
+    the ``n_final`` best physical singles: a sensor beside a physical effect.
     """
-    pool = [c for c in singles if np.isfinite(c.delta_bic)]
+    finite = [c for c in singles if np.isfinite(c.delta_bic)]
+    pool = [c for c in finite if c.category != MEASUREMENT]
     if all_pairs:
-        return list(itertools.combinations(pool, 2))
-    chosen = list(itertools.combinations(pool[:n_final], 2))
-    chosen += [(pool[0], c) for c in pool[n_final:]]
-    return chosen
+        chosen = list(itertools.combinations(pool, 2))
+    else:
+        chosen = list(itertools.combinations(pool[:n_final], 2))
+        chosen += [(pool[0], c) for c in pool[n_final:]]
+    sensors = [c for c in finite if c.category == MEASUREMENT]
+    return chosen + [(sensors[0], c) for c in pool[:n_final] if sensors]
 
 
 def _partners_pay(pair: Candidate, partners: tuple[Candidate, Candidate]) -> bool:
@@ -251,9 +258,6 @@ def _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt: Setting
     """Pairs of the pool (:func:`_pair_pool`), each ranked only when each partner pays for
     itself against the final singles (a single is refitted from a paying pair's estimate,
     :func:`_converge_single`). Returns (singles, pairs), new candidates, inputs untouched.
-
-    Two measurement-chain effects are not paired: one element of the chain already names
-    the sensor.
     """
     n_final = opt.n_pair_finalists + (
         1 if _closure(problem, null, singles[0].result) < MIN_SYSTEMATIC_CLOSURE else 0
@@ -261,8 +265,6 @@ def _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt: Setting
     current = {c.name: c for c in singles}
     fitted = []
     for a, b in _pair_pool(singles, opt.all_pairs, n_final):
-        if a.category == b.category == MEASUREMENT:
-            continue
         pair = _fit_pair(
             problem, current[a.name], current[b.name], seeds_of, refit, null_start, null, opt
         )
@@ -330,29 +332,37 @@ def _with_objection(c: Candidate, plausible: Callable[[dict[str, float]], str]) 
 
 
 def _drift_partner(c: Candidate, base: dict[str, float], tolerance: dict[str, float]):
-    """A pair whose one partner is a base value changed within its declared accuracy: the
-    other effect, named, with that change reported as ``drift`` beside it (None otherwise).
+    """A pair whose one partner changes a declared value within its declared accuracy — a
+    base value (a ``drift`` effect, :data:`DEFAULT_TOLERANCE` unless the experiment file
+    says) or the sensor's gain (the sensor's declared accuracy) — the other effect, named,
+    with that change reported as ``drift`` beside it (None otherwise). A small difference
+    between two simulators of one rig is absorbed by such a change; it is no second effect.
     """
     if len(c.effects) != 2:
         return None
 
+    def declared(p: ParamSpec) -> float:
+        return base.get(p.name, p.off)
+
     def within(p: ParamSpec) -> bool:
-        b = base.get(p.name, 0.0)
         tol = tolerance.get(p.name, DEFAULT_TOLERANCE)
+        b = declared(p)
         return b != 0.0 and abs(c.result.values[p.name] - b) <= tol * abs(b)
 
-    drift = [e for e in c.effects if e.change == DRIFT and all(map(within, e.params))]
-    if len(drift) != 1:
+    small = [
+        e for e in c.effects if e.change in (DRIFT, MEASUREMENT) and all(map(within, e.params))
+    ]
+    if len(small) != 1:
         return None
-    named = next(e for e in c.effects if e is not drift[0])
+    named = next(e for e in c.effects if e is not small[0])
     changes = {
         p.name: {
-            "base": base[p.name],
+            "base": declared(p),
             "fitted": c.result.values[p.name],
-            "relative_change": c.result.values[p.name] / base[p.name] - 1.0,
+            "relative_change": c.result.values[p.name] / declared(p) - 1.0,
             "tolerance": tolerance.get(p.name, DEFAULT_TOLERANCE),
         }
-        for p in drift[0].params
+        for p in small[0].params
     }
     return dataclasses.replace(c, name=named.name, category=category(named, base), drift=changes)
 

@@ -24,7 +24,7 @@ from panto_doe.discrepancy.experiment import Experiment, load_experiment
 from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz, residual_fingerprint
 from panto_doe.discrepancy.fitting import FitResult, Problem
 from panto_doe.discrepancy.line_problem import line_case
-from panto_doe.discrepancy.measurement import measurement_effects
+from panto_doe.discrepancy.measurement import GAIN, measurement_effects
 from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_problem import rig_fingerprint, rig_problem, rig_seeds
 from panto_doe.discrepancy.search import (
@@ -209,7 +209,8 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
         n_pair_finalists=case.n_pair_finalists,
         tol=case.tol,
         plausible=case.plausible,
-        tolerance=case.tolerance,
+        # a gain error within the sensor's declared accuracy (of its range) is no effect
+        tolerance={GAIN: exp.sensor.bias_fraction, **case.tolerance},
     )
 
 

@@ -1,0 +1,200 @@
+"""Score table of issue 17 on free decays from the independent rig generator.
+
+Records come from :mod:`panto_doe.discrepancy.rig_generator` (its own integrator, exact
+sticking, sharp kinks, its own sensors — not the project's rig code); the base model given
+to the workflow is the generator's base rig. Cells (``--seeds`` records each, seeded):
+
+- sensor: ``delay`` (2–18 ms, 0.01–0.1 of the natural period), ``lowpass1`` and
+  ``lowpass2`` (corner 0.5–3 × the natural frequency; the 2nd order with a damping ratio
+  0.5–1.0 of the generator's own) — pass when named a measurement (sensor) effect;
+- out of library: ``backlash`` (half-gap 0.3–1 mm) and ``stiffness_drift`` (K drifting by
+  ±5–15 % over the record) — pass when not explained by a physical library effect;
+- singles: ``progressive_stiffness`` (k3 1–5·10⁵ N/m³) and ``friction`` (0.1–1 N) — a
+  spurious partner when a pair is named (target ≤ 5 %); correct when the effect is named.
+
+Three steps, so that the same records are analysed by two versions of the code::
+
+    .venv/bin/python scripts/sensor_scores.py generate --out /tmp/records --seeds 10
+    .venv/bin/python scripts/sensor_scores.py analyse /tmp/records --csv after.csv
+    /work/main/.venv/bin/python scripts/sensor_scores.py analyse /tmp/records --csv before.csv
+    .venv/bin/python scripts/sensor_scores.py table before.csv after.csv
+
+``analyse`` imports only ``load_experiment`` and ``diagnose``, which both versions have.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+#: The generator's base rig, as the experiment file states it to the workflow.
+SUSPENSION = {
+    "preload_N": 10.0,
+    "stiffness_N_per_m": 1000.0,
+    "end_stop_distance_m": 0.0335,
+    "end_stop_stiffness_N_per_m": 7550.0,
+    "viscous_damping_Ns_per_m": 2.6,
+    "friction_N": 0.0,
+}
+RIG = {"mass_kg": 0.8, "static_load_N": 25.0, "initial_compression_m": 0.025}
+F_N = np.sqrt(SUSPENSION["stiffness_N_per_m"] / RIG["mass_kg"]) / (2 * np.pi)
+GROUPS = {
+    "sensor": ("delay", "lowpass1", "lowpass2"),
+    "out_of_library": ("backlash", "stiffness_drift"),
+    "single": ("progressive_stiffness", "friction"),
+}
+
+
+def _case(cell: str, rng: np.random.Generator):
+    """(rig, sensor, truth) of one record of a cell, drawn from the cell's range."""
+    from panto_doe.discrepancy.rig_generator import Sensor, TrueRig
+
+    rig, sensor, truth = TrueRig(), Sensor(), {}
+    if cell == "delay":
+        truth = {"delay_s": float(rng.uniform(0.01, 0.1) / F_N)}
+        sensor = Sensor("delay", delay_s=truth["delay_s"])
+    elif cell in ("lowpass1", "lowpass2"):
+        truth = {"corner_Hz": float(rng.uniform(0.5, 3.0) * F_N)}
+        if cell == "lowpass2":
+            truth["damping_ratio"] = float(rng.uniform(0.5, 1.0))
+        sensor = Sensor("lag1" if cell == "lowpass1" else "lag2", **truth)
+    elif cell == "backlash":
+        truth = {"backlash_half_gap_m": float(rng.uniform(3e-4, 1e-3))}
+        rig = TrueRig(**truth)
+    elif cell == "stiffness_drift":
+        truth = {"stiffness_drift_per_record": float(rng.choice([-1, 1]) * rng.uniform(0.05, 0.15))}
+        rig = TrueRig(**truth)
+    elif cell == "progressive_stiffness":
+        truth = {"cubic_N_per_m3": float(rng.uniform(1e5, 5e5))}
+        rig = TrueRig(**truth)
+    elif cell == "friction":
+        truth = {"coulomb_N": float(rng.uniform(0.1, 1.0))}
+        rig = TrueRig(**truth)
+    return rig, sensor, truth
+
+
+def generate(out: Path, n_seeds: int) -> None:
+    """Write every cell's records (CSV + experiment YAML) and ``manifest.csv``."""
+    from panto_doe.discrepancy.rig_generator import record
+
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for group, cells in GROUPS.items():
+        for cell in cells:
+            for seed in range(n_seeds):
+                rng = np.random.default_rng([17, seed, len(rows)])
+                rig, sensor, truth = _case(cell, rng)
+                t, y = record(rig, sensor, rng)
+                stem = f"{cell}_{seed:02d}"
+                pd.DataFrame({"time_s": t, "displacement_m": y}).to_csv(
+                    out / f"{stem}.csv", index=False
+                )
+                doc = {
+                    "kind": "free_decay",
+                    "data": f"{stem}.csv",
+                    "rig": RIG,
+                    "suspension": SUSPENSION,
+                    "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
+                    "truth": {"cell": cell, **truth},
+                }
+                (out / f"{stem}.yaml").write_text(yaml.safe_dump(doc, sort_keys=False))
+                rows.append({"stem": stem, "group": group, "cell": cell, **truth})
+    pd.DataFrame(rows).to_csv(out / "manifest.csv", index=False)
+
+
+def analyse_one(path: Path) -> dict:
+    """Verdict of one record (CPU time included)."""
+    from panto_doe.discrepancy import load_experiment
+    from panto_doe.discrepancy.workflow import diagnose
+
+    start = time.process_time()
+    outcome = diagnose(load_experiment(path))[1]
+    chosen = outcome.chosen
+    return {
+        "stem": path.stem,
+        "verdict": outcome.verdict,
+        "named": chosen.name if chosen is not None and outcome.verdict == "explained" else "",
+        "best": chosen.name if chosen is not None else "",
+        "category": chosen.category if chosen is not None else "",
+        "closure": outcome.systematic_closure,
+        "drift": ";".join(getattr(chosen, "drift", {}) or {}) if chosen is not None else "",
+        "notes": " | ".join(outcome.notes),
+        "cpu_s": time.process_time() - start,
+    }
+
+
+def analyse(folder: Path, csv: Path, workers: int) -> None:
+    """Diagnose every record, seed by seed across the cells (a partial run covers every
+    cell); the CSV is rewritten after each record."""
+    manifest = pd.read_csv(folder / "manifest.csv")
+    seed = manifest["stem"].str[-2:].astype(int)
+    order = manifest.assign(seed=seed).sort_values(["seed", "group"], kind="stable")
+    paths = [folder / f"{stem}.yaml" for stem in order["stem"]]
+    rows = []
+    with ProcessPoolExecutor(workers) as pool:
+        for row in pool.map(analyse_one, paths):
+            rows.append(row)
+            manifest.merge(pd.DataFrame(rows), on="stem").to_csv(csv, index=False)
+
+
+def _passes(row: pd.Series) -> bool:
+    """The cell's criterion for one record (module docstring)."""
+    explained = row["verdict"] == "explained"
+    category = str(row["category"]) if isinstance(row["category"], str) else ""
+    if row["group"] == "sensor":
+        return explained and category == "measurement"
+    physical = explained and category != "measurement"
+    if row["group"] == "out_of_library":
+        return not physical
+    return not (explained and "+" in str(row["named"]))
+
+
+def score(csv: Path) -> pd.DataFrame:
+    rows = pd.read_csv(csv, keep_default_na=False)
+    rows["pass"] = rows.apply(_passes, axis=1)
+    rows["right_name"] = rows["named"] == rows["cell"]
+    return rows.groupby(["group", "cell"], sort=False).agg(
+        n=("pass", "size"),
+        passed=("pass", "mean"),
+        named_exactly=("right_name", "mean"),
+        explained=("verdict", lambda v: float(np.mean(v == "explained"))),
+        cpu_s_median=("cpu_s", "median"),
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="step", required=True)
+    g = sub.add_parser("generate")
+    g.add_argument("--out", type=Path, required=True)
+    g.add_argument("--seeds", type=int, default=10)
+    a = sub.add_parser("analyse")
+    a.add_argument("folder", type=Path)
+    a.add_argument("--csv", type=Path, required=True)
+    a.add_argument("--workers", type=int, default=1)
+    t = sub.add_parser("table")
+    t.add_argument("csvs", type=Path, nargs="+", help="before.csv after.csv (or one)")
+    args = parser.parse_args()
+    if args.step == "generate":
+        generate(args.out, args.seeds)
+    elif args.step == "analyse":
+        analyse(args.folder, args.csv, args.workers)
+    else:
+        tables = [score(c).add_prefix(f"{c.stem}:") for c in args.csvs]
+        with pd.option_context("display.width", 200, "display.max_columns", 20):
+            print(pd.concat(tables, axis=1).round(2).to_string())
+        print(
+            "pass = sensor: named a measurement effect (target ≥ 0.9); out_of_library: not "
+            "explained by a physical effect (≥ 0.95); single: no pair named (spurious partner "
+            "≤ 0.05, i.e. pass ≥ 0.95)"
+        )
+
+
+if __name__ == "__main__":
+    main()
