@@ -16,55 +16,19 @@ assumptions stated next to them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Callable
 
 import numpy as np
 
+from panto_doe.discrepancy.effect_types import DRIFT, MEASUREMENT, Effect, ParamSpec
+from panto_doe.discrepancy.stribeck import STRIBECK
 
-@dataclass(frozen=True)
-class ParamSpec:
-    """A fitted parameter: bounds of the fit, typical scale, physical range of the tests.
-
-    ``off`` is the value at which the effect is absent, the start of "nothing missing"
-    when the base model does not have the parameter (a sensor gain of 1).
-    """
-
-    name: str
-    lower: float
-    upper: float
-    scale: float
-    physical: tuple[float, float]
-    source: str
-    off: float = 0.0
-
-
-@dataclass(frozen=True)
-class Effect:
-    """A candidate effect: canonical name, kinds it applies to, its parameters.
-
-    ``change`` and ``presence`` set its :func:`category`; ``seeds`` are its fixed fit starts
-    across the range (a kind adds starts informed by the record).
-    """
-
-    name: str
-    kinds: tuple[str, ...]
-    params: tuple[ParamSpec, ...]
-    description: str
-    change: str = "physics"
-    presence: str | None = None
-    seeds: tuple[dict[str, float], ...] = ()
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """Parameter names of the effect."""
-        return tuple(p.name for p in self.params)
+__all__ = ["DRIFT", "LIBRARY", "MEASUREMENT", "Effect", "ParamSpec", "category", "effect"]
 
 
 RIG = ("free_decay", "force_displacement")
 LINE = ("line_test",)
 _T2 = "seed Table 2"
-DRIFT = "drift"
-MEASUREMENT = "measurement"
 
 
 def _geom(name: str, low: float, high: float, n: int) -> tuple[dict[str, float], ...]:
@@ -239,7 +203,16 @@ def _line_effects() -> tuple[Effect, ...]:
     )
 
 
-LIBRARY: tuple[Effect, ...] = _RIG_EFFECTS + _line_effects()
+LIBRARY: tuple[Effect, ...] = (*_RIG_EFFECTS, STRIBECK, *_line_effects())
+
+
+def force_terms(values: dict[str, float]) -> list[Callable[[np.ndarray], np.ndarray]]:
+    """The own force terms of the library effects whose parameters ``values`` holds."""
+    return [
+        (lambda v, e=e: e.velocity_force(values, v))
+        for e in LIBRARY
+        if e.velocity_force is not None and all(p.name in values for p in e.params)
+    ]
 
 
 def effects_for(kind: str) -> tuple[Effect, ...]:

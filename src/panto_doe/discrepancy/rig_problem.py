@@ -6,6 +6,7 @@ import numpy as np
 from scipy.signal import savgol_coeffs, savgol_filter
 
 from panto_doe.discrepancy import rig_fast
+from panto_doe.discrepancy.effects import force_terms
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fingerprints import (
     force_displacement_fingerprint,
@@ -160,12 +161,14 @@ def predict_rig(
     time_s: np.ndarray,
     motion: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     step_s: float = rig_fast.STEP_S,
+    extra: tuple[rig_fast.VelocityTerm, ...] = (),
 ) -> np.ndarray:
-    """Fast-rig output for one kind: compression [m] (free decay) or force [N]."""
+    """Fast-rig output for one kind: compression [m] (free decay) or force [N]; ``extra``
+    are effects' own velocity-only force terms."""
     if kind == "free_decay":
-        return rig_fast.simulate_free_decay(susp, rig, time_s, step_s)
+        return rig_fast.simulate_free_decay(susp, rig, time_s, step_s, extra)
     z, v, a = motion
-    return rig_fast.force_displacement(susp, rig, z, v, a)
+    return rig_fast.force_displacement(susp, rig, z, v, a, extra)
 
 
 def rig_problem(exp: Experiment) -> Problem:
@@ -188,8 +191,12 @@ def rig_problem(exp: Experiment) -> Problem:
         y = table["force_N"].to_numpy()
         motion = imposed_motion(t, table["displacement_m"].to_numpy())
 
+    fields = set(susp.to_dict())
+
     def predict(values: dict[str, float]) -> np.ndarray:
-        return predict_rig(exp.kind, susp.with_values(values), rig, t, motion, step)
+        own = {k: v for k, v in values.items() if k in fields}
+        terms = tuple(force_terms(values))  # effects' own terms, e.g. Stribeck
+        return predict_rig(exp.kind, susp.with_values(own), rig, t, motion, step, terms)
 
     sigma = None
     if exp.kind == "force_displacement":  # force noise plus the propagated input noise
