@@ -33,17 +33,6 @@ import numpy as np
 import pandas as pd
 import yaml
 
-#: The generator's base rig, as the experiment file states it to the workflow.
-SUSPENSION = {
-    "preload_N": 10.0,
-    "stiffness_N_per_m": 1000.0,
-    "end_stop_distance_m": 0.0335,
-    "end_stop_stiffness_N_per_m": 7550.0,
-    "viscous_damping_Ns_per_m": 2.6,
-    "friction_N": 0.0,
-}
-RIG = {"mass_kg": 0.8, "static_load_N": 25.0, "initial_compression_m": 0.025}
-F_N = np.sqrt(SUSPENSION["stiffness_N_per_m"] / RIG["mass_kg"]) / (2 * np.pi)
 GROUPS = {
     "sensor": ("delay", "lowpass1", "lowpass2"),
     "out_of_library": ("backlash", "stiffness_drift"),
@@ -53,14 +42,15 @@ GROUPS = {
 
 def _case(cell: str, rng: np.random.Generator):
     """(rig, sensor, truth) of one record of a cell, drawn from the cell's range."""
-    from panto_doe.discrepancy.rig_generator import Sensor, TrueRig
+    from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, natural_frequency_Hz
 
     rig, sensor, truth = TrueRig(), Sensor(), {}
+    f_n = natural_frequency_Hz(rig)
     if cell == "delay":
-        truth = {"delay_s": float(rng.uniform(0.01, 0.1) / F_N)}
+        truth = {"delay_s": float(rng.uniform(0.01, 0.1) / f_n)}
         sensor = Sensor("delay", delay_s=truth["delay_s"])
     elif cell in ("lowpass1", "lowpass2"):
-        truth = {"corner_Hz": float(rng.uniform(0.5, 3.0) * F_N)}
+        truth = {"corner_Hz": float(rng.uniform(0.5, 3.0) * f_n)}
         if cell == "lowpass2":
             truth["damping_ratio"] = float(rng.uniform(0.5, 1.0))
         sensor = Sensor("lag1" if cell == "lowpass1" else "lag2", **truth)
@@ -81,7 +71,7 @@ def _case(cell: str, rng: np.random.Generator):
 
 def generate(out: Path, n_seeds: int) -> None:
     """Write every cell's records (CSV + experiment YAML) and ``manifest.csv``."""
-    from panto_doe.discrepancy.rig_generator import record
+    from panto_doe.discrepancy.rig_generator import experiment_blocks, record
 
     out.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -98,8 +88,7 @@ def generate(out: Path, n_seeds: int) -> None:
                 doc = {
                     "kind": "free_decay",
                     "data": f"{stem}.csv",
-                    "rig": RIG,
-                    "suspension": SUSPENSION,
+                    **experiment_blocks(),
                     "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
                     "truth": {"cell": cell, **truth},
                 }

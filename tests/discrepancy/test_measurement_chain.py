@@ -21,7 +21,7 @@ from panto_doe.discrepancy.plausibility import (
     mechanism_checks,
     structure_at_dominant_frequency,
 )
-from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, record
+from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, experiment_blocks, record
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.errors import InputError
 
@@ -99,20 +99,9 @@ def test_peak_at_the_dominant_frequency_is_structure():
     assert "not white" in structure_at_dominant_frequency(t, left, measured)
 
 
-RIG = {"mass_kg": 0.8, "static_load_N": 25.0, "initial_compression_m": 0.025}
-SUSPENSION = {
-    "preload_N": 10.0,
-    "stiffness_N_per_m": 1000.0,
-    "end_stop_distance_m": 0.0335,
-    "end_stop_stiffness_N_per_m": 7550.0,
-    "viscous_damping_Ns_per_m": 2.6,
-    "friction_N": 0.0,
-}
-
-
 def _experiment(tmp_path, y, t, **extra):
     pd.DataFrame({"time_s": t, "displacement_m": y}).to_csv(tmp_path / "m.csv", index=False)
-    doc = {"kind": "free_decay", "data": "m.csv", "rig": RIG, "suspension": SUSPENSION, **extra}
+    doc = {"kind": "free_decay", "data": "m.csv", **experiment_blocks(), **extra}
     (tmp_path / "e.yaml").write_text(yaml.safe_dump(doc))
     return tmp_path / "e.yaml"
 

@@ -49,6 +49,32 @@ class TrueRig:
     top_stiffness_N_per_m: float = 1e7
 
 
+def natural_frequency_Hz(rig: TrueRig) -> float:
+    """√(K/m) / 2π of the base rig [Hz] (5.63 Hz for the default)."""
+    return float(np.sqrt(rig.stiffness_N_per_m / rig.mass_kg) / (2.0 * np.pi))
+
+
+def experiment_blocks(rig: TrueRig | None = None) -> dict[str, dict[str, float]]:
+    """The ``rig:`` and ``suspension:`` blocks of an experiment file stating ``rig``'s base
+    model (default the generator's base rig; its hidden effects are left out)."""
+    rig = rig or TrueRig()
+    return {
+        "rig": {
+            "mass_kg": rig.mass_kg,
+            "static_load_N": rig.load_N,
+            "initial_compression_m": rig.release_m,
+        },
+        "suspension": {
+            "preload_N": rig.preload_N,
+            "stiffness_N_per_m": rig.stiffness_N_per_m,
+            "end_stop_distance_m": rig.stop_at_m,
+            "end_stop_stiffness_N_per_m": rig.stop_stiffness_N_per_m,
+            "viscous_damping_Ns_per_m": rig.damping_Ns_per_m,
+            "friction_N": 0.0,
+        },
+    }
+
+
 @dataclass(frozen=True)
 class Sensor:
     """The displacement sensor: ``kind`` none | delay | lag1 | lag2, its constants."""
