@@ -33,6 +33,8 @@ import numpy as np
 import pandas as pd
 import yaml
 
+#: The library effect a cell hides, where its name differs from the cell's.
+CELL_EFFECT = {"delay": "sensor_delay", "lowpass1": "sensor_lowpass", "lowpass2": "sensor_lowpass2"}
 GROUPS = {
     "sensor": ("delay", "lowpass1", "lowpass2"),
     "out_of_library": ("backlash", "stiffness_drift"),
@@ -147,7 +149,7 @@ def _passes(row: pd.Series) -> bool:
 def score(csv: Path) -> pd.DataFrame:
     rows = pd.read_csv(csv, keep_default_na=False)
     rows["pass"] = rows.apply(_passes, axis=1)
-    rows["right_name"] = rows["named"] == rows["cell"]
+    rows["right_name"] = rows["named"] == rows["cell"].map(lambda c: CELL_EFFECT.get(c, c))
     return rows.groupby(["group", "cell"], sort=False).agg(
         n=("pass", "size"),
         passed=("pass", "mean"),
