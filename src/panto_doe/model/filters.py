@@ -15,7 +15,6 @@ FILTER_ORDER = 2  # per pass; forward + backward give 4th-order magnitude, zero 
 def lowpass(time_s: np.ndarray, values: np.ndarray, corner_hz: float) -> np.ndarray:
     """Zero-phase Butterworth low-pass of ``values`` sampled at ``time_s`` (uniform steps)."""
     from scipy.signal import butter, sosfiltfilt  # deferred: scipy.signal is ~0.8 s to import
-
     dt = float(np.median(np.diff(time_s)))
     nyquist_hz = 0.5 / dt
     if corner_hz >= nyquist_hz:
