@@ -30,19 +30,8 @@ ALLOWED = {
 #: A function-level import carries this word in a comment on its line or in the comment
 #: above its block of imports.
 DEFER_MARK = "deferred"
-#: Function-level imports of the discrepancy package left to the discrepancy-effect
-#: registry work of issue 16 (the line_problem ↔ workflow cycle among them): (file, module).
-#: Each must still exist, so that the list shrinks as they are resolved.
-PENDING_DEFERRED = {
-    ("panto_doe/discrepancy/driven.py", "panto_doe.discrepancy.workflow"),
-    ("panto_doe/discrepancy/experiment.py", "panto_doe.model.parameters"),
-    ("panto_doe/discrepancy/experiment.py", "panto_doe.yamlsource"),
-    ("panto_doe/discrepancy/experiment.py", "panto_doe.discrepancy.driven"),
-    ("panto_doe/discrepancy/line_problem.py", "panto_doe.discrepancy.workflow"),
-    ("panto_doe/discrepancy/synthetic.py", "panto_doe.model"),
-    ("panto_doe/discrepancy/workflow.py", "panto_doe.discrepancy.driven"),
-    ("panto_doe/discrepancy/workflow.py", "panto_doe.discrepancy.line_problem"),
-}
+#: Function-level imports left without a reason: none (the list may only shrink).
+PENDING_DEFERRED: set[tuple[str, str]] = set()
 
 
 def _package(path: Path) -> str:

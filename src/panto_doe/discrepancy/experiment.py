@@ -13,6 +13,7 @@ YAML), their columns and units, the test conditions and the base model::
                  friction_N: 0}
     refit: [stiffness_N_per_m]                 # optional, default none
     sensor: {bias_fraction: 0.01, drift_fraction: 0.01}   # optional sensor accuracy
+    tolerance: {preload_N: 0.1}                # optional accuracy of base values (fraction)
 
 For ``line_test`` the base model is ``model: {parameter_set: NAME, overrides: {...}}`` and the
 runs are ``runs: [{data: a.csv, speed_kmh: 200}, ...]`` (or ``data`` + ``speed_kmh``), with
@@ -33,6 +34,7 @@ import pandas as pd
 
 from panto_doe.errors import InputError, nearest
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
+from panto_doe.model.parameters import list_parameter_sets, load_parameter_set
 from panto_doe.model.rig import (
     OPTIONAL_SUSPENSION_FIELDS,
     RIG_FIELDS,
@@ -40,6 +42,7 @@ from panto_doe.model.rig import (
     RigConditions,
     RigSuspension,
 )
+from panto_doe.yamlsource import load_yaml
 
 KINDS: dict[str, tuple[str, ...]] = {
     "free_decay": ("time_s", "displacement_m"),
@@ -70,7 +73,11 @@ _TOP_KEYS = {
     "conditions",
     "description",
     "truth",
+    "tolerance",
 }
+#: Allowed declared accuracy of a base value, as a fraction of it: above 0 and at most 1
+#: (an accuracy of ±100 % declares no value at all).
+TOLERANCE_RANGE = (0.0, 1.0)
 
 
 #: Allowed sensor accuracies (bias, drift) as fractions of the measured range: more than
@@ -118,6 +125,7 @@ class Experiment:
     sensor: SensorPrior = SensorPrior()
     conditions: dict[str, object] = field(default_factory=dict)
     suspension_given: tuple[str, ...] = ()
+    tolerance: dict[str, float] = field(default_factory=dict)
 
 
 def _err(path: Path, fieldname: str, value: object, message: str, allowed: str) -> InputError:
@@ -152,6 +160,30 @@ def _sensor_fraction(path: Path, fieldname: str, value: object) -> float:
             "bias and drift could absorb the effects the workflow looks for",
         )
     return number
+
+
+def tolerances(path: Path, raw: dict, names: tuple[str, ...]) -> dict[str, float]:
+    """The ``tolerance:`` block: declared accuracy per base value, a fraction of it in
+    (0, 1] (default :data:`panto_doe.discrepancy.case.DEFAULT_TOLERANCE` for the others)."""
+    block = _mapping(path, "tolerance", raw.get("tolerance", {}) or {})
+    out = {}
+    low, high = TOLERANCE_RANGE
+    for key, value in block.items():
+        if key not in names:
+            raise _err(
+                path, f"tolerance.{key}", value, unknown_field_message(key, names), ", ".join(names)
+            )
+        number = _number(path, f"tolerance.{key}", value)
+        if not low < number <= high:
+            raise _err(
+                path,
+                f"tolerance.{key}",
+                value,
+                "tolerance out of range",
+                f"{low:g} < x ≤ {high:g}: a fraction of the base value",
+            )
+        out[str(key)] = number
+    return out
 
 
 def _mapping(path: Path, fieldname: str, value: object) -> dict:
@@ -258,7 +290,6 @@ def _check_increasing(csv: Path, time_s: np.ndarray, name: str) -> None:
 def _parameter_set(path: Path, fieldname: str, value: object) -> str:
     """The parameter set an experiment file names, checked by loading it (an InputError
     naming the field otherwise)."""
-    from panto_doe.model.parameters import list_parameter_sets, load_parameter_set
 
     allowed = "a shipped parameter set: " + ", ".join(list_parameter_sets())
     if not isinstance(value, str) or not value or "\x00" in value:
@@ -274,8 +305,6 @@ def _suspension(path: Path, raw: dict) -> RigSuspension:
     block = _mapping(path, "suspension", raw.get("suspension"))
     values: dict[str, float] = {}
     if "parameter_set" in raw:
-        from panto_doe.model.parameters import load_parameter_set
-
         name = _parameter_set(path, "parameter_set", raw["parameter_set"])
         hs = load_parameter_set(name).to_dict()
         for name in SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS:
@@ -387,7 +416,6 @@ def _check_scale(
 def load_experiment(path: str | Path) -> Experiment:
     """Read and validate an experiment YAML; raise InputError on any bad field, with the
     line of that field in the file (or the line and column of a measurement CSV)."""
-    from panto_doe.yamlsource import load_yaml
 
     path = Path(path)
     source = load_yaml(path)
@@ -419,6 +447,7 @@ def _experiment(path: Path, raw: object) -> Experiment:
     """Validate the parsed document of the experiment file ``path``."""
     raw = _mapping(path, "(top level)", raw)
     if raw.get("kind") == "driven":  # issue 13: its own module and schema
+        # deferred: driven imports this module (Run, SensorPrior) and numba (~1 s CPU)
         from panto_doe.discrepancy.driven import load_driven
 
         return load_driven(path, raw)
@@ -495,4 +524,5 @@ def _experiment(path: Path, raw: object) -> Experiment:
         parameter_set=raw.get("parameter_set"),
         refit=tuple(refit),
         sensor=sensor,
+        tolerance=tolerances(path, raw, SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS),
     )

@@ -6,6 +6,7 @@ import numpy as np
 from scipy.signal import savgol_coeffs, savgol_filter
 
 from panto_doe.discrepancy import rig_fast
+from panto_doe.discrepancy.effects import force_terms
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fingerprints import (
     force_displacement_fingerprint,
@@ -160,12 +161,14 @@ def predict_rig(
     time_s: np.ndarray,
     motion: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
     step_s: float = rig_fast.STEP_S,
+    extra: tuple[rig_fast.VelocityTerm, ...] = (),
 ) -> np.ndarray:
-    """Fast-rig output for one kind: compression [m] (free decay) or force [N]."""
+    """Fast-rig output for one kind: compression [m] (free decay) or force [N]; ``extra``
+    are effects' own velocity-only force terms."""
     if kind == "free_decay":
-        return rig_fast.simulate_free_decay(susp, rig, time_s, step_s)
+        return rig_fast.simulate_free_decay(susp, rig, time_s, step_s, extra)
     z, v, a = motion
-    return rig_fast.force_displacement(susp, rig, z, v, a)
+    return rig_fast.force_displacement(susp, rig, z, v, a, extra)
 
 
 def rig_problem(exp: Experiment) -> Problem:
@@ -188,8 +191,12 @@ def rig_problem(exp: Experiment) -> Problem:
         y = table["force_N"].to_numpy()
         motion = imposed_motion(t, table["displacement_m"].to_numpy())
 
+    fields = set(susp.to_dict())
+
     def predict(values: dict[str, float]) -> np.ndarray:
-        return predict_rig(exp.kind, susp.with_values(values), rig, t, motion, step)
+        own = {k: v for k, v in values.items() if k in fields}
+        terms = tuple(force_terms(values))  # effects' own terms, e.g. Stribeck
+        return predict_rig(exp.kind, susp.with_values(own), rig, t, motion, step, terms)
 
     sigma = None
     if exp.kind == "force_displacement":  # force noise plus the propagated input noise
@@ -222,20 +229,9 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
     return force_displacement_fingerprint(z, v, problem.y)
 
 
-#: Fixed starts across the fit range of the one-parameter effects (log-spaced): a decay
-#: that sticks has a cost with many local minima in the friction force (the rest position
-#: jumps with it), so a fit from one start finds a minimum near that start. Each start
-#: costs one simulation; the descent starts from the best.
-RANGE_STARTS = {
-    "friction": ("friction_N", np.geomspace(0.02, 6.0, 12)),
-    "viscous_damping": ("viscous_damping_Ns_per_m", np.geomspace(0.3, 50.0, 8)),
-    "quadratic_damping": ("quadratic_damping_Ns2_per_m2", np.geomspace(1.0, 400.0, 7)),
-    "progressive_stiffness": ("progressive_stiffness_N_per_m3", np.geomspace(1e4, 1e7, 7)),
-}
-
-
 def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
-    """Start values per effect: from the fingerprint, plus fixed starts across the range.
+    """Start values per effect informed by the fingerprint (the effects' own fixed starts
+    across the range, :attr:`Effect.seeds`, are added by the search).
 
     Free decay: Coulomb friction removes 2F/K of amplitude per half cycle (linear
     envelope); viscous damping gives an exponential envelope of rate C/(2m); the frequency
@@ -255,7 +251,7 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     z_low = fp.get("equilibrium_m", 0.0) if exp.kind == "free_decay" else 0.1 * z_max
     s_grid = np.linspace(z_low, z_max, 8)[1:-1]
     seeds: dict[str, list[dict[str, float]]] = {
-        "friction": [{"friction_N": 0.3}],
+        "friction": [],
         "viscous_damping": [{"viscous_damping_Ns_per_m": base["viscous_damping_Ns_per_m"] + 1}],
         "stiffness": [{"stiffness_N_per_m": k}],
         "preload": [{"preload_N": base["preload_N"]}],
@@ -263,14 +259,6 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
             {"end_stop_distance_m": float(s), "end_stop_stiffness_N_per_m": kb}
             for s in s_grid
             for kb in (3 * k, 8 * k)
-        ],
-        "progressive_stiffness": [
-            {"progressive_stiffness_N_per_m3": 1e5},
-            {"progressive_stiffness_N_per_m3": 5e5},
-        ],
-        "quadratic_damping": [
-            {"quadratic_damping_Ns2_per_m2": 5.0},
-            {"quadratic_damping_Ns2_per_m2": 30.0},
         ],
     }
     if exp.kind == "free_decay" and fp.get("envelope") not in (None, "none"):
@@ -295,6 +283,4 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
                     "end_stop_stiffness_N_per_m": max(fp["slope_high_N_per_m"], k),
                 }
             )
-    for name, (param, values) in RANGE_STARTS.items():  # after the informed seeds
-        seeds[name].extend({param: float(v)} for v in values)
-    return lambda eff: seeds[eff.name]
+    return lambda eff: seeds.get(eff.name, [])

@@ -25,6 +25,7 @@ from scipy.signal import lfilter
 
 from panto_doe.discrepancy.effects import effect
 from panto_doe.io import atomic_write_text
+from panto_doe.model import RunConditions, load_parameter_set, simulate
 from panto_doe.model import rig as exudyn_rig
 from panto_doe.model.rig import SUSPENSION_FIELDS, RigConditions, RigSuspension
 
@@ -91,13 +92,6 @@ def draw_truth(
     if "end_stop" in scenario.effects:
         base_for_truth = dataclasses.replace(base, end_stop_stiffness_N_per_m=0.0)
     return base_for_truth, truth
-
-
-def base_for(scenario: Scenario) -> RigSuspension:
-    """The base model the workflow is given: no end stop when an end stop is hidden."""
-    if "end_stop" in scenario.effects:
-        return dataclasses.replace(BASE, end_stop_stiffness_N_per_m=0.0)
-    return BASE
 
 
 def _noise(n: int, level: float, coloured: bool, rng: np.random.Generator) -> np.ndarray:
@@ -227,7 +221,6 @@ def write_line_experiment(
     (white 0.3 %, bias and drift within ±0.5 % of each channel's range). The experiment
     file declares :data:`LINE_BASE_SET` as the base model whatever the line.
     """
-    from panto_doe.model import RunConditions, load_parameter_set, simulate
 
     rng = np.random.default_rng(seed)
     base = load_parameter_set(line.parameter_set)
