@@ -76,6 +76,7 @@ from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
 from panto_doe.errors import InputError
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
+from panto_doe.model.rig import end_stop_stiffness
 
 KIND = "driven"
 METHODS = ("inverse_dynamics", "output_error")
@@ -423,12 +424,13 @@ def _powers(symbols: list[str]) -> list[str]:
 # --------------------------------------------------------------------------- the law
 def _law(values: dict[str, float], smoothing: float) -> SimpleNamespace:
     """Parameters as :func:`suspension_force` reads them: no top stop, friction apart."""
-    kb = values["end_stop_stiffness_N_per_m"]
     return SimpleNamespace(
         preload_N=values["preload_N"],
         stiffness_N_per_m=values["stiffness_N_per_m"],
         end_stop_distance_m=values["end_stop_distance_m"],
-        end_stop_stiffness_N_per_m=kb if kb != 0.0 else values["stiffness_N_per_m"],
+        end_stop_stiffness_N_per_m=end_stop_stiffness(
+            values["end_stop_stiffness_N_per_m"], values["stiffness_N_per_m"]
+        ),
         end_stop_smoothing_m=smoothing,
         progressive_stiffness_N_per_m3=values["progressive_stiffness_N_per_m3"],
         top_stop_stiffness_N_per_m=0.0,

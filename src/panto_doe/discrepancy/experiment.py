@@ -42,6 +42,7 @@ from panto_doe.model.rig import (
     RigConditions,
     RigSuspension,
 )
+from panto_doe.resources import DEFAULT_PARAMETER_SET
 from panto_doe.yamlsource import load_yaml
 
 KINDS: dict[str, tuple[str, ...]] = {
@@ -491,7 +492,7 @@ def _experiment(path: Path, raw: object) -> Experiment:
             kind=kind,
             runs=_line_runs(path, raw, columns, units),
             parameter_set=_parameter_set(
-                path, "model.parameter_set", model.get("parameter_set", "larsson_drugge_table1")
+                path, "model.parameter_set", model.get("parameter_set", DEFAULT_PARAMETER_SET)
             ),
             overrides={
                 str(k): _number(path, f"model.overrides.{k}", v) for k, v in overrides.items()

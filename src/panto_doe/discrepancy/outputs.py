@@ -8,12 +8,9 @@ import io
 import json
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
 import numpy as np
 import yaml
+from matplotlib.figure import Figure
 
 from panto_doe.discrepancy import measurement
 from panto_doe.discrepancy.effects import MEASUREMENT
@@ -25,7 +22,6 @@ FIGURES = ("comparison.png", "residual_fingerprint.png", "candidate_ranking.png"
 def _png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight")
-    plt.close(fig)
     return buf.getvalue()
 
 
@@ -34,9 +30,8 @@ def comparison_figure(curves: list[dict], out: Path) -> Path:
 
     ``curves``: dicts with ``title, x, xlabel, ylabel, measured, base, corrected``.
     """
-    fig, axes = plt.subplots(
-        len(curves), 1, figsize=(8, 3.2 * len(curves)), squeeze=False, layout="constrained"
-    )
+    fig = Figure(figsize=(8, 3.2 * len(curves)), layout="constrained")
+    axes = fig.subplots(len(curves), 1, squeeze=False)
     for ax, c in zip(axes[:, 0], curves, strict=True):
         ax.plot(c["x"], c["measured"], ".", ms=1.5, color="0.4", label="measured")
         ax.plot(c["x"], c["base"], "-", lw=1.0, color="tab:red", label="base model")
@@ -50,7 +45,8 @@ def fingerprint_figure(
     t: np.ndarray, base_res: np.ndarray, corr_res: np.ndarray, unit: str, out: Path
 ) -> Path:
     """Residuals before/after against time and their amplitude spectra."""
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 6), layout="constrained")
+    fig = Figure(figsize=(8, 6), layout="constrained")
+    a1, a2 = fig.subplots(2, 1)
     a1.plot(t, base_res, lw=0.8, color="tab:red", label="measured − base")
     a1.plot(t, corr_res, lw=0.8, color="tab:blue", label="measured − corrected")
     a1.set(xlabel="time [s]", ylabel=f"residual [{unit}]", title="residual")
@@ -67,7 +63,8 @@ def ranking_figure(candidates: list[dict], margin: float, out: Path) -> Path:
     """ΔBIC of every candidate (symlog), with the naming margin."""
     ranked = [c for c in candidates if c["delta_bic"] is not None]
     ranked.sort(key=lambda c: c["delta_bic"])
-    fig, ax = plt.subplots(figsize=(8, 0.35 * len(ranked) + 1.5), layout="constrained")
+    fig = Figure(figsize=(8, 0.35 * len(ranked) + 1.5), layout="constrained")
+    ax = fig.subplots()
     names = [c["name"] for c in ranked]
     values = [c["delta_bic"] for c in ranked]
     ax.barh(names, values, color=["tab:blue" if v <= -margin else "0.6" for v in values])

@@ -35,6 +35,7 @@ from panto_doe.discrepancy.search import (
     search,
 )
 from panto_doe.model.parameters import load_parameter_set
+from panto_doe.resources import DEFAULT_PARAMETER_SET
 
 GAP_DEFINITION = (
     "nrmse: sqrt(max(mean(r^2) - sigma^2, 0)) / range(measured), r = measured - model with "
@@ -110,7 +111,7 @@ def _corrected_parameter_set(
     exp: Experiment, case: Case, values: dict[str, float], summary: dict
 ) -> dict:
     """Base parameter set with the corrected values; a YAML ``panto-doe simulate`` accepts."""
-    base = load_parameter_set(exp.parameter_set or "larsson_drugge_table1")
+    base = load_parameter_set(exp.parameter_set or DEFAULT_PARAMETER_SET)
     flat = base.to_dict()
     fitted = {*summary["fitted"], *exp.refit}
     given = _given_paths(exp, case)

@@ -81,10 +81,15 @@ class RigSuspension:
         return dataclasses.asdict(self)
 
     def law(self) -> RigSuspension:
-        """Parameters as :func:`suspension_force` reads them (K_B = 0 → no end stop → K)."""
-        if self.end_stop_stiffness_N_per_m == 0.0:
-            return dataclasses.replace(self, end_stop_stiffness_N_per_m=self.stiffness_N_per_m)
-        return self
+        """Parameters as :func:`suspension_force` reads them (see :func:`end_stop_stiffness`)."""
+        kb = end_stop_stiffness(self.end_stop_stiffness_N_per_m, self.stiffness_N_per_m)
+        return dataclasses.replace(self, end_stop_stiffness_N_per_m=kb)
+
+
+def end_stop_stiffness(end_stop_stiffness_N_per_m: float, stiffness_N_per_m: float) -> float:
+    """The stiffness beyond the end stop as the force law reads it: K_B = 0 in a rig or
+    experiment file means "no separate end stop", i.e. the spring K goes on past S."""
+    return end_stop_stiffness_N_per_m if end_stop_stiffness_N_per_m != 0.0 else stiffness_N_per_m
 
 
 #: Fields of the experiment file's ``suspension:`` block: those of :class:`RigSuspension`
