@@ -299,3 +299,25 @@ def test_residual_histogram_of_a_nine_run_ccd_shows_its_shape():
     counts, _ = np.histogram(resid, bins=residual_bins(len(resid)))
     assert len(set(counts)) > 1
     assert len(set(np.histogram(resid, bins=3)[0])) == 1  # the old rule's single block
+
+
+def test_residuals_are_plotted_against_the_run_order_of_the_table(tmp_path, monkeypatch):
+    """The 'residuals vs run order' panel uses the table's run_order column (the order the
+    runs were made in), not the row order: a time trend shows only in run order."""
+    from panto_doe.doe.analysis import factorial
+
+    d = full_factorial_2level([Factor(n, -1.0, 1.0) for n in "ABC"], seed=3)
+    data = d.natural.copy()
+    data["y"] = 10 + 2 * d.coded["A"] - d.coded["B"] + 0.1 * data["run_order"]  # a drift
+    seen: dict[str, object] = {}
+
+    def record(anova, stem, run_order=None, **kwargs):
+        seen["run_order"] = run_order
+        return []
+
+    monkeypatch.setattr(factorial, "residual_plots", record)
+    result = factorial.analyze_factorial(data, list("ABC"), "y", pooling="order", pool_order=2)
+    factorial.write_analysis(result, tmp_path)
+    used = result.effects.data
+    assert list(seen["run_order"]) == list(used["run_order"].astype(float))
+    assert list(used["run_order"]) != sorted(used["run_order"])  # randomised: rows differ

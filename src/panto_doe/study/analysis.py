@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from panto_doe.doe.designs.design import RUN_ORDER
 from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
@@ -96,7 +97,8 @@ def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, fo
 
     factors = [f.name for f in loaded.study.factors]
     surface = surfaces_of(loaded, runs, [response])[response]
-    ok = runs.loc[np.isfinite(pd.to_numeric(runs[response], errors="coerce")), factors]
+    finite = np.isfinite(pd.to_numeric(runs[response], errors="coerce"))
+    ok = runs.loc[finite, factors]
     runs_coded = surface.to_coded(ok.to_numpy(dtype=float))
     canonical = surface.canonical(runs_coded)
     folder.mkdir(parents=True, exist_ok=True)
@@ -126,7 +128,8 @@ def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, fo
         contour_plot(
             surface, folder / f"contour_{a}_{b}", pair=(a, b), labels=labels, runs_coded=runs_coded
         )
-    residual_plots(surface.anova, folder / "response_surface_residuals", unit=unit)
+    order = runs.loc[finite, RUN_ORDER].to_numpy(dtype=float) if RUN_ORDER in runs else None
+    residual_plots(surface.anova, folder / "response_surface_residuals", order, unit=unit)
     write_ridge(surface, canonical["region_radius_coded"], folder)
 
 

@@ -34,6 +34,7 @@ from panto_doe.doe.analysis.terms import (
     model_matrix,
     term_order,
 )
+from panto_doe.doe.designs.design import RUN_ORDER
 from panto_doe.errors import InputError
 
 ID_COLUMNS = ("run_id", "std_order")
@@ -209,7 +210,8 @@ def factorial_effects(
             ],
         }
     )
-    keep_columns = [*([id_column] if id_column else []), *factors, response]
+    order = [RUN_ORDER] if RUN_ORDER in used and RUN_ORDER != id_column else []
+    keep_columns = [*([id_column] if id_column else []), *order, *factors, response]
     return EffectsResult(
         table,
         float(beta[0]),

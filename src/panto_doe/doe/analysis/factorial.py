@@ -46,6 +46,7 @@ from panto_doe.doe.analysis.anova import AnovaResult, Pooling, factorial_anova
 from panto_doe.doe.analysis.effects import EffectsResult, factorial_effects
 from panto_doe.doe.analysis.lenth import LenthResult, lenth
 from panto_doe.doe.analysis.verdict import Verdicts, short_aliases, term_verdicts
+from panto_doe.doe.designs.design import RUN_ORDER
 from panto_doe.doe.designs.words import defining_relation, resolution, signed_name
 from panto_doe.doe.plots import (
     PlotLabels,
@@ -551,5 +552,6 @@ def write_analysis(
             titles=titles,
             labels=labels,
         )
-    written += residual_plots(result.anova, out / "residuals", unit=response_unit)
+    order = data[RUN_ORDER].to_numpy(dtype=float) if RUN_ORDER in data else None
+    written += residual_plots(result.anova, out / "residuals", order, unit=response_unit)
     return written

@@ -32,6 +32,9 @@ from panto_doe.doe.factors import Factor, check_factors
 from panto_doe.errors import InputError
 from panto_doe.io import atomic_write_text
 
+#: Column of every run table: the (randomised) order in which the runs are made.
+RUN_ORDER = "run_order"
+
 if TYPE_CHECKING:
     from panto_doe.schema_base import StrictModel
 
@@ -91,7 +94,7 @@ class Design:
     def in_run_order(self, coded: bool = False) -> pd.DataFrame:
         """The run table sorted by ``run_order`` (natural units unless ``coded``)."""
         table = self.coded if coded else self.natural
-        return table.sort_values("run_order").reset_index(drop=True)
+        return table.sort_values(RUN_ORDER).reset_index(drop=True)
 
     def runs(self, coded: bool = False) -> list[dict[str, float]]:
         """Factor settings of each run, in run order: ``[{name: value, ...}, ...]``."""
@@ -222,7 +225,7 @@ def assemble(
     # Replicates are run in random order together (completely randomised) unless blocked.
     run_order = randomised_run_order(block_column, rng)
 
-    meta = pd.DataFrame({"std_order": np.arange(1, n + 1), "run_order": run_order})
+    meta = pd.DataFrame({"std_order": np.arange(1, n + 1), RUN_ORDER: run_order})
     if len(block_ids) > 1:
         meta["block"] = block_column
     if replicates > 1:
