@@ -365,7 +365,8 @@ def test_output_error_score_table_cases_at_500_hz(hidden: str, seed: int) -> Non
     strict=True,
     reason="at 6 samples per period output_error holds the force linear between samples: "
     "with the true parameters that alone leaves 8.9 x the position noise "
-    "(scripts/driven_input_hold.py), which a stiffness and a damping change absorb",
+    "(scripts/driven_input_hold.py): the verdict is unexplained (structure left at the "
+    "resonance, no effect named), not nothing_missing",
 )
 def test_output_error_score_table_control_at_50_hz() -> None:
     """The coarse control (≈ 6 samples per period) should be nothing_missing; it is not yet."""

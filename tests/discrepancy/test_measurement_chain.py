@@ -134,3 +134,19 @@ def test_sensor_lowpass_from_the_independent_generator_is_named_the_sensor(tmp_p
     assert outcome.chosen.category == "measurement"
     tau = outcome.chosen.result.values[LOWPASS]
     assert 1 / (2 * np.pi * tau) == pytest.approx(corner, rel=0.02)
+
+
+def test_a_peak_the_candidate_has_mostly_closed_is_no_objection():
+    """Against the base residual a significant leftover peak objects only when it keeps more
+    than max_left of the base model's amplitude there (the 80 % rule at f0)."""
+    rng = np.random.default_rng(4)
+    t = np.arange(0.0, 20.0, 2e-3)  # long record: a 3 % leftover is significant
+    measured = np.sin(2 * np.pi * 5 * t)
+    noise = rng.normal(0.0, 0.01, t.size)
+    base = noise + 0.1 * np.sin(2 * np.pi * 5 * t + 0.3)
+    small = noise + 0.003 * np.sin(2 * np.pi * 5 * t + 0.3)  # 3 % of the base amplitude
+    large = noise + 0.05 * np.sin(2 * np.pi * 5 * t + 0.3)  # 50 %
+    assert "not white" in structure_at_dominant_frequency(t, small, measured)  # significant
+    assert structure_at_dominant_frequency(t, small, measured, base, max_left=0.2) == ""
+    why = structure_at_dominant_frequency(t, large, measured, base, max_left=0.2)
+    assert "of the base model's residual" in why

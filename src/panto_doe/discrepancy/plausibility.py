@@ -12,6 +12,11 @@ Rules, each with its reason:
   (two orders of magnitude): a c2 that dwarfs C would change the decay from exponential to
   hyperbolic and a measured envelope shows that directly — a fit that needs it is using
   c2 to mimic something else (a sensor's phase lag damps an oscillation too).
+- **A Stribeck curve the record sees fall.** The Stribeck velocity v_S must be at most half
+  the record's largest speed (:data:`MIN_STRIBECK_FALL`): the excess exp(−(ż/v_S)²) then
+  falls below 2 % within the record. A v_S the record never outruns makes the term a
+  constant friction at every speed it has — Coulomb friction under another name, not
+  breakaway friction.
 - **White residual at the dominant frequency.** A spectral peak ratio: the mean periodogram
   ordinate of the residual in a band of ±:data:`BAND_SHARE` around the record's dominant
   frequency f0, against the mean over its neighbourhood (f0/2 … 2 f0 outside the band). The
@@ -19,7 +24,14 @@ Rules, each with its reason:
   inverse-dynamics filter, the smoothing of an imposed displacement colour it) but is smooth
   across an octave. With no structure at f0 the ratio of the two means of b and r
   exponential ordinates is F(2b, 2r)-distributed; the threshold is its 1 − :data:`WHITE_ALPHA`
-  quantile (one false alarm in a thousand residuals without a peak).
+  quantile (one false alarm in a thousand residuals without a peak). A significant peak
+  alone is not an objection: a long record resolves model-form differences of a few per
+  cent (regularised against exact sticking, a real circuit against its idealisation), and
+  these sit at the resonance. The check asks what the search asks of the whole gap (issue 5's
+  80 % rule) at the dominant frequency: the candidate objects when it leaves more than
+  ``max_left`` of the base model's residual there (the peak's excess band power over the
+  neighbourhood against the base residual's band power, compared as amplitudes) — the
+  closure then happened elsewhere.
 """
 
 from __future__ import annotations
@@ -32,10 +44,13 @@ from scipy.stats import f as f_dist
 
 from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz
 from panto_doe.discrepancy.fitting import noise_std
+from panto_doe.discrepancy.stribeck import EXCESS as STRIBECK_EXCESS
+from panto_doe.discrepancy.stribeck import VELOCITY as STRIBECK_VELOCITY
 
 MIN_SIDE_SAMPLES = 20
 ENGAGE_SIGMAS = 5.0
 MAX_QUADRATIC_RATIO = 100.0
+MIN_STRIBECK_FALL = 2.0  # the record's largest speed over v_S (exp(-4) < 2 %)
 BAND_SHARE = 0.1
 WHITE_ALPHA = 1e-3
 
@@ -65,6 +80,17 @@ def _quadratic(values: dict[str, float], base: dict[str, float], v_max: float) -
     )
 
 
+def _stribeck(values: dict[str, float], v_max: float) -> str:
+    v_s = values.get(STRIBECK_VELOCITY, 0.0)
+    if values.get(STRIBECK_EXCESS, 0.0) <= 0.0 or v_s * MIN_STRIBECK_FALL <= v_max:
+        return ""
+    return (
+        f"Stribeck velocity {v_s:.3g} m/s against the record's largest speed {v_max:.3g} m/s: "
+        f"the curve does not fall within the record (needs v_S ≤ 1/{MIN_STRIBECK_FALL:g} of "
+        "it), the term is a constant friction there"
+    )
+
+
 def mechanism_checks(
     time_s: np.ndarray, position: np.ndarray, base: dict[str, float]
 ) -> Callable[[dict[str, float]], str]:
@@ -81,20 +107,22 @@ def mechanism_checks(
     v_max = float(np.max(np.abs(savgol_filter(position, window, 3, deriv=1, delta=dt))))
 
     def check(values: dict[str, float]) -> str:
-        reasons = [_end_stop(values, position, sigma), _quadratic(values, base, v_max)]
+        reasons = [
+            _end_stop(values, position, sigma),
+            _quadratic(values, base, v_max),
+            _stribeck(values, v_max),
+        ]
         return "; ".join(r for r in reasons if r)
 
     return check
 
 
-def structure_at_dominant_frequency(
-    t: np.ndarray, residual: np.ndarray, measured: np.ndarray
-) -> str:
-    """Why a residual is not white at the measured record's dominant frequency, or ""."""
-    f0 = dominant_frequency_Hz(t, measured)
+def _peak(t: np.ndarray, residual: np.ndarray, f0: float) -> tuple[float, float, float, float]:
+    """(band/neighbourhood power ratio, its F threshold, excess band power, band power) of a
+    residual at f0; (0, inf, 0, 0) when the record is too short to tell."""
     r = np.asarray(residual, float) - np.mean(residual)
-    if f0 <= 0.0 or r.size < 16 or not np.any(r):
-        return ""
+    if r.size < 16 or not np.any(r):
+        return 0.0, np.inf, 0.0, 0.0
     power = np.abs(np.fft.rfft(r)) ** 2
     freqs = np.fft.rfftfreq(r.size, float(np.median(np.diff(t))))
     half = max(BAND_SHARE * f0, 1.5 * freqs[1])
@@ -102,13 +130,39 @@ def structure_at_dominant_frequency(
     near = (freqs >= 0.5 * f0) & (freqs <= 2.0 * f0) & ~band & (freqs > 0)
     b, n_ref = int(band.sum()), int(near.sum())
     if n_ref < 2:
-        return ""
-    ratio = float(np.mean(power[band]) / max(np.mean(power[near]), 1e-300))
+        return 0.0, np.inf, 0.0, 0.0
+    in_band, around = float(np.mean(power[band])), max(float(np.mean(power[near])), 1e-300)
     threshold = float(f_dist.ppf(1.0 - WHITE_ALPHA, 2 * b, 2 * n_ref))
+    return in_band / around, threshold, max(in_band - around, 0.0), in_band
+
+
+def structure_at_dominant_frequency(
+    t: np.ndarray,
+    residual: np.ndarray,
+    measured: np.ndarray,
+    base_residual: np.ndarray | None = None,
+    max_left: float = 0.2,
+) -> str:
+    """Why a residual keeps structure at the measured record's dominant frequency, or "".
+
+    With ``base_residual`` (the base model's), a significant peak objects only when its
+    excess amplitude is more than ``max_left`` of the base residual's amplitude there.
+    """
+    f0 = dominant_frequency_Hz(t, measured)
+    if f0 <= 0.0:
+        return ""
+    ratio, threshold, excess, _ = _peak(t, residual, f0)
     if ratio <= threshold:
         return ""
+    left = ""
+    if base_residual is not None:
+        base_power = _peak(t, base_residual, f0)[3]
+        share = np.sqrt(excess / base_power) if base_power > 0 else np.inf
+        if share <= max_left:
+            return ""
+        left = f", {share:.0%} of the base model's residual there (at most {max_left:.0%})"
     return (
         f"the residual is not white at the dominant frequency {f0:.4g} Hz: its power there is "
         f"{ratio:.3g} × that of the neighbouring octave (threshold {threshold:.3g}, false "
-        f"alarm {WHITE_ALPHA:g} without a peak)"
+        f"alarm {WHITE_ALPHA:g} without a peak){left}"
     )

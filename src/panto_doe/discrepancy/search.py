@@ -295,15 +295,17 @@ def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: 
     """Why a candidate for a gap below the noise-estimate resolution is not named, or "".
 
     Below that resolution the candidate must close ≥ 80 % of the gap and beat every
-    candidate of other effects by the ΔBIC margin: an effect that is really missing leaves a
-    signature no other effect has, whereas a tiny model–simulator mismatch is absorbed
-    about equally by any parameter (measured: a white control whose six best effects, from
-    C + 0.07 % to K − 0.006 %, lay between ΔBIC −30 and −25; another whose best closed 11 %).
+    plausible candidate of other effects by the ΔBIC margin: an effect that is really
+    missing leaves a signature no other effect has, whereas a tiny model–simulator mismatch
+    is absorbed about equally by any parameter (measured: a white control whose six best
+    effects, from C + 0.07 % to K − 0.006 %, lay between ΔBIC −30 and −25; another whose
+    best closed 11 %).
     """
     if closed < MIN_SYSTEMATIC_CLOSURE:
         return f"closes {closed:.0%} of a gap that is below the resolution of the noise estimate"
     own = {e.name for e in best.effects}
-    rivals = [c for c in ranked if not own & {e.name for e in c.effects}]
+    # a rival with implausible values (plausibility.py) is no other explanation
+    rivals = [c for c in ranked if not own & {e.name for e in c.effects} and not c.objection]
     if rivals and rivals[0].delta_bic - best.delta_bic < DELTA_BIC_MARGIN:
         return (
             f"{rivals[0].name} explains the gap, which is below the resolution of the noise "
@@ -475,7 +477,13 @@ def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> Sear
     resolved = systematic(problem, best.result) <= floor
     verdict = "explained" if closed >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
     if verdict == "explained" and _is_physical(best):
-        why = structure_at_dominant_frequency(problem.t, best.result.residual, problem.y)
+        why = structure_at_dominant_frequency(
+            problem.t,
+            best.result.residual,
+            problem.y,
+            base_residual=null.residual,
+            max_left=1.0 - MIN_SYSTEMATIC_CLOSURE,
+        )
         if why:
             verdict = "unexplained"
             notes.append(f"{best.name} is not named: {why}")
