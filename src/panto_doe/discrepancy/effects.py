@@ -228,6 +228,10 @@ def effect(name: str, kind: str) -> Effect:
     raise KeyError(name)
 
 
+#: The category of an effect that changes a value the base model already has.
+PARAMETER_DRIFT = "parameter_drift"
+
+
 def category(effect_: Effect, base: dict[str, float]) -> str:
     """``measurement``, ``parameter_drift`` or ``missing_physics``, as the effect declares.
 
@@ -237,6 +241,6 @@ def category(effect_: Effect, base: dict[str, float]) -> str:
     if effect_.change == MEASUREMENT:
         return MEASUREMENT
     if effect_.change == DRIFT:
-        return "parameter_drift"
+        return PARAMETER_DRIFT
     key = effect_.presence or effect_.params[0].name
-    return "parameter_drift" if base.get(key, 0.0) != 0.0 else "missing_physics"
+    return PARAMETER_DRIFT if base.get(key, 0.0) != 0.0 else "missing_physics"

@@ -19,7 +19,7 @@ import numpy as np
 from panto_doe.discrepancy import outputs
 from panto_doe.discrepancy.case import Case, refit_specs
 from panto_doe.discrepancy.driven import driven_case
-from panto_doe.discrepancy.effects import effects_for
+from panto_doe.discrepancy.effects import PARAMETER_DRIFT, category, effects_for
 from panto_doe.discrepancy.experiment import Experiment, load_experiment
 from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz, residual_fingerprint
 from panto_doe.discrepancy.fitting import FitResult, Problem
@@ -274,9 +274,13 @@ def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> di
             f"{' and '.join(chosen.drift)} changed within the declared accuracy of the base "
             f"value (tolerance): parameter_drift beside {chosen.name}, not a second effect"
         )
-    if chosen and "parameter_drift" in chosen.category:
+    base = case.problem.base
+    drifted = (
+        [e.name for e in chosen.effects if category(e, base) == PARAMETER_DRIFT] if chosen else []
+    )
+    if drifted:  # per effect: in a pair the other partner may well be missing physics
         summary["notes"].append(
-            f"{chosen.name}: parameter drift (a value of the base model "
+            f"{' and '.join(drifted)}: parameter drift (a value of the base model "
             "changed), not missing physics"
         )
     values = _corrected_values(case, outcome)
