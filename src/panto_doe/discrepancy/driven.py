@@ -70,7 +70,7 @@ from scipy.ndimage import gaussian_filter1d
 from panto_doe.discrepancy import measurement
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
-from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field_message
+from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field
 from panto_doe.discrepancy.fitting import Problem, fit, noise_std
 from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
@@ -288,13 +288,7 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
     """Validate the mapping of a ``kind: driven`` experiment file (InputError on bad input)."""
     for key in raw:
         if key not in _TOP_KEYS:
-            raise _err(
-                path,
-                str(key),
-                raw[key],
-                unknown_field_message(key, _TOP_KEYS),
-                ", ".join(_TOP_KEYS),
-            )
+            raise unknown_field(path, key, raw[key], _TOP_KEYS)
     method = raw.get("method", "inverse_dynamics")
     if method not in METHODS:
         raise _err(path, "method", method, "unknown method", ", ".join(METHODS))
@@ -319,13 +313,7 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
     system = {name: 0.0 for name in OPTIONAL_SYSTEM_FIELDS}
     for key, value in system_raw.items():
         if key not in allowed:
-            raise _err(
-                path,
-                f"system.{key}",
-                value,
-                unknown_field_message(key, allowed),
-                ", ".join(allowed),
-            )
+            raise unknown_field(path, key, value, allowed, "system.")
         system[key] = _number(path, f"system.{key}", value)
     missing = [n for n in SYSTEM_FIELDS if n not in system_raw]
     if missing:

@@ -133,10 +133,14 @@ def _err(path: Path, fieldname: str, value: object, message: str, allowed: str) 
     return InputError(message, file=str(path), field=fieldname, value=value, allowed=allowed)
 
 
-def unknown_field_message(key: object, allowed: tuple[str, ...] | list[str]) -> str:
-    """ "unknown field", with the nearest allowed name when one is close."""
+def unknown_field(
+    path: Path, key: object, value: object, allowed: tuple[str, ...] | list[str], block: str = ""
+) -> InputError:
+    """The error of a field ``key`` (of ``block``, e.g. ``"system."``) not in ``allowed``,
+    with the nearest allowed name when one is close."""
     hint = nearest(str(key), allowed)
-    return "unknown field" + (f" (did you mean {hint}?)" if hint else "")
+    message = "unknown field" + (f" (did you mean {hint}?)" if hint else "")
+    return _err(path, f"{block}{key}", value, message, ", ".join(allowed))
 
 
 def _number(path: Path, fieldname: str, value: object, *, minimum: float | None = None) -> float:
@@ -171,9 +175,7 @@ def tolerances(path: Path, raw: dict, names: tuple[str, ...]) -> dict[str, float
     low, high = TOLERANCE_RANGE
     for key, value in block.items():
         if key not in names:
-            raise _err(
-                path, f"tolerance.{key}", value, unknown_field_message(key, names), ", ".join(names)
-            )
+            raise unknown_field(path, key, value, names, "tolerance.")
         number = _number(path, f"tolerance.{key}", value)
         if not low < number <= high:
             raise _err(
@@ -314,13 +316,7 @@ def _suspension(path: Path, raw: dict) -> RigSuspension:
     allowed = SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS
     for key, value in block.items():
         if key not in allowed:
-            raise _err(
-                path,
-                f"suspension.{key}",
-                value,
-                unknown_field_message(key, allowed),
-                ", ".join(allowed),
-            )
+            raise unknown_field(path, key, value, allowed, "suspension.")
         values[key] = _number(path, f"suspension.{key}", value, minimum=0.0)
     missing = [n for n in SUSPENSION_FIELDS if n not in values]
     if missing:
@@ -454,13 +450,7 @@ def _experiment(path: Path, raw: object) -> Experiment:
         return load_driven(path, raw)
     for key in raw:
         if key not in _TOP_KEYS:
-            raise _err(
-                path,
-                str(key),
-                raw[key],
-                unknown_field_message(key, _TOP_KEYS),
-                ", ".join(sorted(_TOP_KEYS)),
-            )
+            raise unknown_field(path, key, raw[key], sorted(_TOP_KEYS))
     kind = raw.get("kind")
     if not isinstance(kind, str) or kind not in KINDS:
         allowed = ", ".join([*KINDS, "driven"])
