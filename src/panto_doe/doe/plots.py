@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import pandas as pd
-from matplotlib import rcParams
+from matplotlib import rc_context, rcParams
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -42,6 +42,10 @@ if TYPE_CHECKING:  # annotations only: analysis imports this module to write its
 
 FORMATS = ("png", "svg")
 DPI = 110
+#: File metadata: no date stamp in the SVG, and with :data:`FIXED_IDS` its element ids are
+#: fixed too, so the same figure gives the same bytes in every run.
+METADATA = {"png": {"Software": "panto_doe"}, "svg": {"Date": None}}
+FIXED_IDS = {"svg.hashsalt": "panto_doe"}
 
 
 def new_figure(figsize: tuple[float, float]) -> Figure:
@@ -52,7 +56,8 @@ def new_figure(figsize: tuple[float, float]) -> Figure:
 
 
 def save_figure(fig: Figure, stem: str | Path) -> list[Path]:
-    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it.
+    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it (the same
+    bytes for the same figure, :data:`METADATA`).
 
     Both are cropped to the figure's tight bounding box, measured once with the PNG's
     renderer: ``savefig(bbox_inches="tight")`` would lay the figure out once more for each
@@ -62,10 +67,11 @@ def save_figure(fig: Figure, stem: str | Path) -> list[Path]:
     fig.set_dpi(DPI)
     box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
     paths = []
-    for fmt in FORMATS:
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches=box)
-        paths.append(atomic_write_bytes(Path(f"{stem}.{fmt}"), buffer.getvalue()))
+    with rc_context(FIXED_IDS):
+        for fmt in FORMATS:
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches=box, metadata=METADATA[fmt])
+            paths.append(atomic_write_bytes(Path(f"{stem}.{fmt}"), buffer.getvalue()))
     fig.clear()
     return paths
 

@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from panto_doe.doe.plots import place_labels
+from panto_doe.doe.plots import FIXED_IDS, METADATA, place_labels
 from panto_doe.io import atomic_write_bytes
 from panto_doe.report.criteria import (
     EN50367_MIN_SPEED_KMH,
@@ -33,11 +33,10 @@ def save_figure(
     """Write ``stem.png`` and ``stem.svg`` (or the ``formats`` given) into ``out_dir``;
     return the paths written."""
     paths = []
-    with matplotlib.rc_context({"svg.hashsalt": "panto_doe"}):
+    with matplotlib.rc_context(FIXED_IDS):
         for fmt in formats:
             buffer = io.BytesIO()
-            metadata = {"Date": None} if fmt == "svg" else {"Software": "panto_doe"}
-            figure.savefig(buffer, format=fmt, dpi=PNG_DPI, metadata=metadata)
+            figure.savefig(buffer, format=fmt, dpi=PNG_DPI, metadata=METADATA[fmt])
             paths.append(atomic_write_bytes(out_dir / f"{stem}.{fmt}", buffer.getvalue()))
     return paths
 

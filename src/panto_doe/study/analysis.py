@@ -10,6 +10,7 @@ and written here as ``response_surface_*.csv``, ``response_surface.json``, conto
 
 from __future__ import annotations
 
+import functools
 import itertools
 from pathlib import Path
 
@@ -19,6 +20,7 @@ import pandas as pd
 from panto_doe.doe.designs.design import RUN_ORDER
 from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.errors import InputError
+from panto_doe.forked import map_forked
 from panto_doe.io import atomic_write_text
 from panto_doe.results_folder import ANALYSIS_ERRORS_FILE, RUNS_FILE, analysis_dir
 from panto_doe.study.binding import DesignTable
@@ -144,6 +146,31 @@ def _sensitivity(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder:
     atomic_write_text(folder / "sensitivity.csv", table.to_csv(index=False))
 
 
+def _analyse_response(
+    loaded: LoadedStudy,
+    out_dir: Path,
+    runs: pd.DataFrame,
+    table: DesignTable,
+    response: str,
+) -> tuple[pd.DataFrame | None, InputError | None]:
+    """Write the analyses of one response into its folder; return the effects table of a
+    two-level analysis (None otherwise) and the InputError it raised (None: none)."""
+    models = analyses_of(loaded)
+    responses = list(loaded.study.responses)
+    folder = analysis_dir(out_dir, response, responses)
+    effects = None
+    try:
+        if "effects" in models or "anova" in models:
+            effects = _factorial(loaded, runs, table, response, folder, str(out_dir / RUNS_FILE))
+        if "response_surface" in models:
+            _response_surface(loaded, runs, response, folder)
+        if "sensitivity" in models:
+            _sensitivity(loaded, runs, response, folder)
+    except InputError as error:
+        return effects, error
+    return effects, None
+
+
 def analyse(
     loaded: LoadedStudy,
     out_dir: Path,
@@ -151,9 +178,14 @@ def analyse(
     table: DesignTable,
     *,
     runs_failed: bool = False,
+    workers: int = 1,
 ) -> list[str]:
     """Analyse the run table ``runs`` (as written to ``out_dir/runs.csv``) of the design
     ``table`` for every response of the study; two-level analyses use the coded design.
+
+    The responses are analysed side by side on up to ``workers`` forked processes
+    (:func:`panto_doe.forked.map_forked`; each writes only its own folder), the files
+    of the whole study (Table 3, desirability) here afterwards.
 
     When runs failed, an analysis that the lost runs make impossible is not an input error:
     its message is returned and written to ``analysis_errors.txt`` (shown in the report).
@@ -164,29 +196,25 @@ def analyse(
     problems: list[str] = []
     models = analyses_of(loaded)
     study = loaded.study
-    source = str(out_dir / RUNS_FILE)
-    responses = list(study.responses)
-    for response in responses if models else []:
-        folder = analysis_dir(out_dir, response, responses)
-        try:
-            if "effects" in models or "anova" in models:
-                effects = _factorial(loaded, runs, table, response, folder, source)
-                if compares_with_table3(study.reference, response):
-                    write_table3(out_dir, effects, runs)
-            if "response_surface" in models:
-                _response_surface(loaded, runs, response, folder)
-            if "sensitivity" in models:
-                _sensitivity(loaded, runs, response, folder)
-        except InputError as error:
-            if runs_failed:
-                problems.append(f"analysis of {response}: {error}")
-                continue
-            # the runs are done and cached: name the study option to change, then rerun
-            raise loaded.error(
-                ("analysis",),
-                f"the analysis of {response} failed ({error}); the runs are kept in {source}",
-                allowed="analysis models and pooling that fit the design",
-            ) from None
+    responses = list(study.responses) if models else []
+    outcomes = map_forked(
+        functools.partial(_analyse_response, loaded, out_dir, runs, table), responses, workers
+    )
+    for response, (effects, error) in zip(responses, outcomes, strict=True):
+        if effects is not None and compares_with_table3(study.reference, response):
+            write_table3(out_dir, effects, runs)
+        if error is None:
+            continue
+        if runs_failed:
+            problems.append(f"analysis of {response}: {error}")
+            continue
+        # the runs are done and cached: name the study option to change, then rerun
+        raise loaded.error(
+            ("analysis",),
+            f"the analysis of {response} failed ({error}); the runs are kept in "
+            f"{out_dir / RUNS_FILE}",
+            allowed="analysis models and pooling that fit the design",
+        ) from None
     if "response_surface" in models and not problems:
         # deferred: study.optimize loads doe.analysis (statsmodels, scipy.stats: ~1.5 s CPU)
         from panto_doe.study.optimize import write_desirability

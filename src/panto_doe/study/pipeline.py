@@ -16,7 +16,10 @@ from __future__ import annotations
 import contextlib
 import functools
 import hashlib
+import importlib
+import os
 import sys
+import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -45,6 +48,10 @@ from panto_doe.study.timeseries import check_kept_runs, keep_timeseries
 
 #: Columns of the runner's record that the run table keeps.
 RECORD_COLUMNS = ("status", "error", "wall_time_s", "host")
+
+#: What the analysis and report stages import (statsmodels, scipy.stats, matplotlib: ≈ 1.2 s
+#: CPU), imported while the runs execute, when this process only waits for results.
+AFTER_RUNS_MODULES = ("panto_doe.doe.analysis", "panto_doe.report.html")
 
 
 @dataclass(frozen=True)
@@ -234,6 +241,7 @@ def execute(
     """
     # deferred: the runner and its executors take ~0.35 s CPU to import
     from panto_doe.doe.cache import ResultCache, cache_key
+    from panto_doe.doe.executors import local  # noqa: F401  # before the background imports
     from panto_doe.doe.runner import run_batch
 
     execution = loaded.study.execution
@@ -249,24 +257,55 @@ def execute(
         and (hit := cache.load(cache_key(inputs[i], salt))) is not None
         and hit.status != "ok"
     ]
-    batch = run_batch(
-        _evaluate(parameters),
-        [inputs[i] for i in order],
-        run_ids=[table.run_ids[i] for i in order],
-        backend=backend or execution.backend,
-        workers=workers if workers is not None else execution.workers,
-        timeout_s=execution.timeout_s,
-        retries=execution.retries,
-        cache_dir=out_dir / CACHE_DIR,
-        cache_salt=salt,
-        scheduler=scheduler if scheduler is not None else execution.scheduler,
-        retry_failed=retry_failed,
-        versions=("exudyn", "panto_doe"),
-        progress=not quiet,
-    )
+    with _importing(AFTER_RUNS_MODULES):
+        batch = run_batch(
+            _evaluate(parameters),
+            [inputs[i] for i in order],
+            run_ids=[table.run_ids[i] for i in order],
+            backend=backend or execution.backend,
+            workers=workers if workers is not None else execution.workers,
+            timeout_s=execution.timeout_s,
+            retries=execution.retries,
+            cache_dir=out_dir / CACHE_DIR,
+            cache_salt=salt,
+            scheduler=scheduler if scheduler is not None else execution.scheduler,
+            retry_failed=retry_failed,
+            versions=("exudyn", "panto_doe"),
+            progress=not quiet,
+        )
     runs = run_table(table, batch)
     write_table(out_dir / RUNS_FILE, runs)
     return runs, failed_cached
+
+
+@contextlib.contextmanager
+def _importing(modules: tuple[str, ...]) -> Iterator[None]:
+    """Import ``modules`` on a background thread for the duration of the block.
+
+    An import that fails here is left to the stage that needs the module, which raises it
+    with its own context.
+    """
+
+    def load() -> None:
+        for name in modules:
+            with contextlib.suppress(ImportError):
+                importlib.import_module(name)
+
+    thread = threading.Thread(target=load, name="panto-doe-imports", daemon=True)
+    thread.start()
+    try:
+        yield
+    finally:
+        thread.join()
+
+
+def local_workers(loaded: LoadedStudy, backend: str | None, workers: int | None) -> int:
+    """Processes of this machine a study's stages after the runs may use: the runs' workers
+    (option, study, else every core), 1 for the serial backend."""
+    if (backend or loaded.study.execution.backend) == "serial":
+        return 1
+    chosen = workers if workers is not None else loaded.study.execution.workers
+    return min(chosen or os.cpu_count() or 1, os.cpu_count() or 1)
 
 
 def run(
@@ -316,7 +355,14 @@ def run(
         )
         failed = [str(run_id) for run_id in runs.loc[runs["status"] != "ok", "run_id"]]
         keep_timeseries(loaded, table, runs, out_dir)
-        analyse(loaded, out_dir, runs, table, runs_failed=bool(failed))
+        analyse(
+            loaded,
+            out_dir,
+            runs,
+            table,
+            runs_failed=bool(failed),
+            workers=local_workers(loaded, backend, workers),
+        )
         report_path = build_report(out_dir)
     return RunSummary(out_dir, len(runs), failed, report_path, failed_cached)
 

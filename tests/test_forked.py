@@ -1,0 +1,53 @@
+"""map_forked: results in item order, exceptions raised again in the parent (an InputError
+with its fields), a dying child reported, the same results with one worker or several."""
+
+from __future__ import annotations
+
+import os
+
+import pytest
+
+from panto_doe.errors import InputError
+from panto_doe.forked import map_forked
+
+
+def test_results_come_back_in_item_order_from_forked_children() -> None:
+    parent = os.getpid()
+    # a lambda and a closure over a local: the children are forks, nothing is pickled but
+    # the results
+    offset = 10
+    results = map_forked(lambda item: (item + offset, os.getpid()), list(range(7)), 3)
+    assert [value for value, _ in results] == [i + offset for i in range(7)]
+    assert {pid for _, pid in results} - {parent}, "no item ran in a child"
+    assert len({pid for _, pid in results}) == 3
+
+
+def test_one_worker_runs_the_items_here_with_the_same_results() -> None:
+    def square(item: int) -> tuple[int, int]:
+        return item * item, os.getpid()
+
+    here = map_forked(square, [1, 2, 3], 1)
+    assert here == [(1, os.getpid()), (4, os.getpid()), (9, os.getpid())]
+    assert [v for v, _ in map_forked(square, [1, 2, 3], 2)] == [v for v, _ in here]
+
+
+def test_an_input_error_of_a_child_is_raised_with_its_fields() -> None:
+    def check(item: int) -> int:
+        if item == 2:
+            raise InputError("too large", field="x", value=item, allowed="< 2")
+        return item
+
+    with pytest.raises(InputError) as caught:
+        map_forked(check, [0, 1, 2, 3], 2)
+    assert caught.value.field == "x" and caught.value.value == 2
+    assert "too large" in str(caught.value)
+
+
+def test_a_child_that_dies_is_reported_not_waited_for() -> None:
+    def die(item: int) -> int:
+        if item == 1:
+            os._exit(3)
+        return item
+
+    with pytest.raises(RuntimeError, match="exit code 3"):
+        map_forked(die, [0, 1, 2, 3], 2)
