@@ -84,3 +84,17 @@ def echo(inputs: dict[str, Any]) -> Any:
 def model_version() -> dict[str, str]:
     """A versions callable, as a user would pass one (e.g. a model's revision)."""
     return {"model": "test-model-7"}
+
+
+def imported_before_the_run(inputs: dict[str, Any]) -> dict[str, float]:
+    """1.0 when ``inputs["module"]`` was imported in this worker before fn's module was
+    loaded (its load time is before this module's), else 0.0; and the worker's pid."""
+    import sys
+
+    module = sys.modules.get(inputs["module"])
+    before = module is not None and getattr(module, "LOADED_AT", float("inf")) < LOADED_AT
+    return {"preloaded": float(before), "pid": float(os.getpid())}
+
+
+#: When this module was imported in the process (see :func:`imported_before_the_run`).
+LOADED_AT = time.monotonic()

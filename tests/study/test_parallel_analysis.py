@@ -1,5 +1,6 @@
-"""The responses of a study analysed side by side on forked processes write the same files,
-byte for byte (figures included), as analysed one after the other."""
+"""The stages around the runs: the responses analysed side by side on forked processes write
+the same files, byte for byte (figures included), as analysed one after the other; the
+workers started with the command preload the module of the runs' function."""
 
 from __future__ import annotations
 
@@ -48,3 +49,12 @@ def test_forked_analysis_writes_what_the_serial_one_writes(tmp_path: Path) -> No
     assert sum(name.endswith(".png") for name in serial) == 15  # 5 figures of 3 responses
     different = [name for name in serial if serial[name] != forked[name]]
     assert different == []
+
+
+def test_the_workers_preload_the_module_of_the_runs_function() -> None:
+    from panto_doe.model.parameters import load_parameter_set
+    from panto_doe.resources import DEFAULT_PARAMETER_SET
+    from panto_doe.study.pipeline import WORKER_PRELOAD, _evaluate
+
+    function = _evaluate(load_parameter_set(DEFAULT_PARAMETER_SET))
+    assert function.func.__module__ in WORKER_PRELOAD

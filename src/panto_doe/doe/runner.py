@@ -42,7 +42,7 @@ import pickle
 import warnings
 from collections.abc import Callable, Hashable, Iterator, Mapping, Sequence
 from contextlib import closing
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
@@ -52,6 +52,9 @@ from panto_doe.doe.executors.common import Job, Task, WorkerSetupError
 from panto_doe.doe.progress import BatchProgress, progress_wanted
 from panto_doe.doe.records import RECORD_COLUMNS, RUN_ID_COLUMN, build_table, flatten_inputs
 from panto_doe.errors import InputError
+
+if TYPE_CHECKING:  # annotations only: the local executor is imported when it is used
+    from panto_doe.doe.executors.local import StartedWorkers
 
 BACKENDS = ("local", "serial", "dask")
 
@@ -73,6 +76,7 @@ def run_batch(
     scheduler: object = None,
     versions: Sequence[str] | Callable[[], Mapping[str, str]] = (),
     progress: bool = True,
+    started: StartedWorkers | None = None,
 ) -> pd.DataFrame:
     """Run ``fn`` on every design point and tabulate inputs, responses and run records.
 
@@ -112,6 +116,10 @@ def run_batch(
         ``{name: version}``. python and numpy are always recorded.
     progress : bool
         Show a progress bar with ETA (never when stderr is not a terminal or under CI).
+    started : StartedWorkers, optional
+        ``"local"`` only: worker processes the caller started ahead of the batch
+        (:func:`start_workers`), used before new ones; closed when the batch ends, used
+        or not.
 
     Returns
     -------
@@ -126,32 +134,49 @@ def run_batch(
         For invalid arguments, an fn worker processes cannot import, or inputs that cannot
         be cached.
     """
-    runs = _check_runs(runs)
-    run_ids = _check_run_ids(run_ids, len(runs))
-    workers = _check_options(backend, workers, timeout_s, retries, scheduler)
-    versions = _check_versions(versions)
-    outcomes: list[Outcome | None] = [None] * len(runs)
-    cache = ResultCache(cache_dir) if cache_dir is not None else None
-    keys = _cache_keys(runs, cache_salt) if cache is not None else []
-    if cache is not None:
-        for index, key in enumerate(keys):
-            hit = cache.load(key)
-            if hit is not None and (hit.status == "ok" or not retry_failed):
-                outcomes[index] = hit
-    groups = _group_pending(outcomes, keys)
-    tasks: list[Task] = [(index, runs[index]) for index in groups]
-    n_cached = sum(outcome is not None for outcome in outcomes)
-    finished = _execute(fn, tasks, backend, workers, timeout_s, retries, scheduler, versions)
-    with BatchProgress(len(tasks), n_cached, progress_wanted(progress)) as bar, closing(finished):
-        for index, outcome in finished:
-            if cache is not None:
-                cache.store(keys[index], runs[index], cache_salt, outcome)
-            for member in groups[index]:
-                outcomes[member] = outcome
-            bar.advance(outcome)
-    done = [outcome for outcome in outcomes if outcome is not None]
-    assert len(done) == len(runs), "a backend lost runs"
-    return build_table(run_ids, runs, done)
+    try:
+        runs = _check_runs(runs)
+        run_ids = _check_run_ids(run_ids, len(runs))
+        workers = _check_options(backend, workers, timeout_s, retries, scheduler)
+        versions = _check_versions(versions)
+        outcomes: list[Outcome | None] = [None] * len(runs)
+        cache = ResultCache(cache_dir) if cache_dir is not None else None
+        keys = _cache_keys(runs, cache_salt) if cache is not None else []
+        if cache is not None:
+            for index, key in enumerate(keys):
+                hit = cache.load(key)
+                if hit is not None and (hit.status == "ok" or not retry_failed):
+                    outcomes[index] = hit
+        groups = _group_pending(outcomes, keys)
+        tasks: list[Task] = [(index, runs[index]) for index in groups]
+        n_cached = sum(outcome is not None for outcome in outcomes)
+        finished = _execute(
+            fn, tasks, backend, workers, timeout_s, retries, scheduler, versions, started
+        )
+        bar = BatchProgress(len(tasks), n_cached, progress_wanted(progress))
+        with bar, closing(finished):
+            for index, outcome in finished:
+                if cache is not None:
+                    cache.store(keys[index], runs[index], cache_salt, outcome)
+                for member in groups[index]:
+                    outcomes[member] = outcome
+                bar.advance(outcome)
+        done = [outcome for outcome in outcomes if outcome is not None]
+        assert len(done) == len(runs), "a backend lost runs"
+        return build_table(run_ids, runs, done)
+    finally:
+        if started is not None:
+            started.close()
+
+
+def start_workers(workers: int, preload: Sequence[str] = ()) -> StartedWorkers:
+    """Start ``workers`` local worker processes now, each importing the modules ``preload``
+    (fn's module), for a later :func:`run_batch` (``started=``); use it as a ``with``
+    block so that workers no batch takes are killed."""
+    # deferred: only the local backend's executor is imported
+    from panto_doe.doe.executors.local import StartedWorkers
+
+    return StartedWorkers(workers, tuple(preload))
 
 
 def _execute(
@@ -163,6 +188,7 @@ def _execute(
     retries: int,
     scheduler: object,
     versions: VersionsSpec,
+    started: StartedWorkers | None = None,
 ) -> Iterator[tuple[int, Outcome]]:
     """Outcomes from the chosen backend, as runs complete; setup errors become InputError."""
     if not tasks:
@@ -179,7 +205,7 @@ def _execute(
             # deferred: only the chosen backend's executor is imported
             from panto_doe.doe.executors.local import execute_local
 
-            yield from execute_local(job, tasks, workers)
+            yield from execute_local(job, tasks, workers, started)
         else:
             # deferred: only the chosen backend's executor is imported (dask is optional)
             from panto_doe.doe.executors.dask_backend import execute_dask
@@ -338,4 +364,4 @@ def _group_pending(outcomes: list[Outcome | None], keys: list[str]) -> dict[int,
     return groups
 
 
-__all__ = ["BACKENDS", "run_batch"]
+__all__ = ["BACKENDS", "run_batch", "start_workers"]

@@ -355,12 +355,13 @@ def _check_analysis(study: Study, problems: _Problems) -> None:
 
 def _check_optimize(study: Study, problems: _Problems) -> None:
     """The ``analysis.optimize`` goals: known responses, once each, limits in order."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
-    from panto_doe.doe.analysis.desirability import Goal
-
     optimize = study.analysis.optimize
     if optimize is None:
         return
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.2 s CPU), which
+    # a study without goals does not need before its runs
+    from panto_doe.doe.analysis.desirability import Goal
+
     where = ("analysis", "optimize")
     models = study.analysis.models
     if models is None:

@@ -23,7 +23,7 @@ import threading
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 import yaml
@@ -46,8 +46,16 @@ from panto_doe.study.outputs import clear_study_files
 from panto_doe.study.owner import own_folder
 from panto_doe.study.timeseries import check_kept_runs, keep_timeseries
 
+if TYPE_CHECKING:  # annotations only: the runner is imported when the runs start
+    from panto_doe.doe.executors.local import StartedWorkers
+
 #: Columns of the runner's record that the run table keeps.
 RECORD_COLUMNS = ("status", "error", "wall_time_s", "host")
+
+#: What a worker imports to run :func:`_evaluate`'s function (≈ 0.75 s CPU: exudyn, scipy, the
+#: model), as it starts: workers started with the command import it while this process
+#: still reads and checks the study.
+WORKER_PRELOAD = ("panto_doe.model.evaluate",)
 
 #: What the analysis and report stages import (statsmodels, scipy.stats, matplotlib: ≈ 1.2 s
 #: CPU), imported while the runs execute, when this process only waits for results.
@@ -233,9 +241,11 @@ def execute(
     scheduler: str | None = None,
     retry_failed: bool = False,
     quiet: bool = False,
+    started: StartedWorkers | None = None,
 ) -> tuple[pd.DataFrame, list[str]]:
     """Run every run of the design (cached runs are not run again); write ``runs.csv``.
 
+    ``started``: worker processes started ahead (:func:`_start_workers`), used first.
     Returns the run table and the ids of runs whose failure or timeout was reported from
     the cache (none with ``retry_failed``).
     """
@@ -272,6 +282,7 @@ def execute(
             retry_failed=retry_failed,
             versions=("exudyn", "panto_doe"),
             progress=not quiet,
+            started=started,
         )
     runs = run_table(table, batch)
     write_table(out_dir / RUNS_FILE, runs)
@@ -297,6 +308,20 @@ def _importing(modules: tuple[str, ...]) -> Iterator[None]:
         yield
     finally:
         thread.join()
+
+
+def _start_workers(
+    backend: str | None, workers: int | None
+) -> contextlib.AbstractContextManager[StartedWorkers | None]:
+    """Worker processes for the runs, started before the study is read (it takes ≈ 1 s CPU
+    here): as many as ``--workers`` or the cores, unless ``--backend`` is not local. The
+    runs take those they need; the rest are killed (:class:`StartedWorkers`)."""
+    if backend not in (None, "local"):
+        return contextlib.nullcontext()
+    # deferred: the runner and its executors take ~0.35 s CPU to import
+    from panto_doe.doe.runner import start_workers
+
+    return start_workers(workers or os.cpu_count() or 1, WORKER_PRELOAD)
 
 
 def local_workers(loaded: LoadedStudy, backend: str | None, workers: int | None) -> int:
@@ -336,34 +361,36 @@ def run(
     file; they are checked before any run and recorded in ``study.lock.yaml``
     (``command_line``) and the report.
     """
-    # deferred: the report loads matplotlib (~0.7 s CPU)
-    from panto_doe.report import build_report
+    with _start_workers(backend, workers) as started:
+        loaded, table = validate(study_file, parameter_set=parameter_set, overrides=overrides)
+        out_dir = loaded.output_dir(out)
+        with _own_for_study(loaded, out_dir, wait=wait, force=force):
+            _write_design(loaded, table, out_dir)
+            runs, failed_cached = execute(
+                loaded,
+                table,
+                out_dir,
+                backend=backend,
+                workers=workers,
+                scheduler=scheduler,
+                retry_failed=retry_failed,
+                quiet=quiet,
+                started=started,
+            )
+            failed = [str(run_id) for run_id in runs.loc[runs["status"] != "ok", "run_id"]]
+            keep_timeseries(loaded, table, runs, out_dir)
+            analyse(
+                loaded,
+                out_dir,
+                runs,
+                table,
+                runs_failed=bool(failed),
+                workers=local_workers(loaded, backend, workers),
+            )
+            # deferred: the report loads matplotlib (~0.4 s CPU; imported during the runs)
+            from panto_doe.report import build_report
 
-    loaded, table = validate(study_file, parameter_set=parameter_set, overrides=overrides)
-    out_dir = loaded.output_dir(out)
-    with _own_for_study(loaded, out_dir, wait=wait, force=force):
-        _write_design(loaded, table, out_dir)
-        runs, failed_cached = execute(
-            loaded,
-            table,
-            out_dir,
-            backend=backend,
-            workers=workers,
-            scheduler=scheduler,
-            retry_failed=retry_failed,
-            quiet=quiet,
-        )
-        failed = [str(run_id) for run_id in runs.loc[runs["status"] != "ok", "run_id"]]
-        keep_timeseries(loaded, table, runs, out_dir)
-        analyse(
-            loaded,
-            out_dir,
-            runs,
-            table,
-            runs_failed=bool(failed),
-            workers=local_workers(loaded, backend, workers),
-        )
-        report_path = build_report(out_dir)
+            report_path = build_report(out_dir)
     return RunSummary(out_dir, len(runs), failed, report_path, failed_cached)
 
 

@@ -2,8 +2,9 @@
 
 This module is the *inside* of a worker. The serial backend calls :func:`execute` in the
 caller's process; the local and Dask backends start this file as a script in a child process
-(``python child.py FD``), which serves requests on the inherited connection ``FD`` until the
-parent closes it. It therefore uses the standard library only and no package-relative imports:
+(``python child.py FD [MODULE ...]``, importing the MODULEs first), which serves requests on
+the inherited connection ``FD`` until the parent closes it. It therefore uses the standard
+library only and no package-relative imports:
 run by path it must not import ``panto_doe.doe`` (whose ``__init__`` may pull in heavy
 analysis packages) — only the user's ``fn`` decides what a worker imports.
 
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import dataclasses
 import faulthandler
+import importlib
 import importlib.metadata
 import numbers
 import os
@@ -179,8 +181,22 @@ def serve(conn: Any) -> None:
         conn.send(("done", dataclasses.asdict(outcome)))
 
 
+def preload(modules: list[str]) -> None:
+    """Import ``modules`` (fn's, named by the caller) before the first request arrives.
+
+    A worker started ahead of its batch pays its imports while the parent is still busy;
+    a module that cannot be imported is skipped here: unpickling fn raises the error, with
+    its traceback, as a load error of the run.
+    """
+    for name in modules:
+        try:
+            importlib.import_module(name)
+        except Exception:  # reported when fn is loaded (see the docstring)
+            continue
+
+
 def main(argv: list[str]) -> None:
-    """Entry point of a worker process: ``python child.py FD``."""
+    """Entry point of a worker process: ``python child.py FD [MODULE ...]``."""
     from multiprocessing.connection import Connection
 
     # Run by path, Python put this file's folder first on sys.path; drop it so that sibling
@@ -188,6 +204,7 @@ def main(argv: list[str]) -> None:
     if sys.path and os.path.dirname(os.path.abspath(__file__)) == os.path.abspath(sys.path[0]):
         del sys.path[0]
     faulthandler.enable()  # a segfaulting fn leaves a Python traceback on stderr
+    preload(argv[2:])
     serve(Connection(int(argv[1])))
 
 

@@ -33,8 +33,45 @@ from panto_doe.doe.executors.sandbox import Sandbox
 _POLL_S = 0.1
 
 
-def execute_local(job: Job, tasks: Sequence[Task], workers: int) -> Iterator[tuple[int, Outcome]]:
-    """Yield ``(index, outcome)`` for each task as runs complete (not in order).
+class StartedWorkers:
+    """Worker processes started ahead of the batch that uses them, importing ``preload``
+    (fn's module) while the caller is still busy, e.g. checking its input.
+
+    The batch takes as many as it needs (:meth:`take`); the others, and all of them when
+    no batch takes them (bad input, every run cached, another backend), are killed by
+    :meth:`close` or at the end of the ``with`` block.
+    """
+
+    def __init__(self, count: int, preload: tuple[str, ...] = ()) -> None:
+        self._idle = [Sandbox(preload) for _ in range(count)]
+        for sandbox in self._idle:
+            sandbox.start()
+
+    def take(self, count: int) -> list[Sandbox]:
+        """Up to ``count`` started workers for a batch; the rest are closed."""
+        taken, self._idle = self._idle[:count], self._idle[count:]
+        self.close()
+        return taken
+
+    def close(self) -> None:
+        """Kill the workers not taken (they may still be importing: no waiting for them)."""
+        idle, self._idle = self._idle, []
+        for sandbox in idle:
+            sandbox.interrupt()
+            sandbox.close()
+
+    def __enter__(self) -> StartedWorkers:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def execute_local(
+    job: Job, tasks: Sequence[Task], workers: int, started: StartedWorkers | None = None
+) -> Iterator[tuple[int, Outcome]]:
+    """Yield ``(index, outcome)`` for each task as runs complete (not in order), on the
+    ``started`` workers first, then on new ones.
 
     Closing the generator early (error, Ctrl-C) kills the worker processes.
     """
@@ -43,7 +80,9 @@ def execute_local(job: Job, tasks: Sequence[Task], workers: int) -> Iterator[tup
         pending.put(task)
     results: queue.SimpleQueue[tuple[int, Outcome] | BaseException] = queue.SimpleQueue()
     stop = threading.Event()
-    sandboxes = [Sandbox() for _ in range(min(workers, len(tasks)))]
+    count = min(workers, len(tasks))
+    sandboxes = started.take(count) if started is not None else []
+    sandboxes += [Sandbox() for _ in range(count - len(sandboxes))]
     threads = [
         threading.Thread(target=_supervise, args=(sandbox, job, pending, results, stop))
         for sandbox in sandboxes

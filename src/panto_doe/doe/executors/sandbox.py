@@ -77,11 +77,18 @@ def describe_exit(returncode: int | None) -> str:
 
 
 class Sandbox:
-    """One worker process, started on first use and replaced after a crash or timeout."""
+    """One worker process, started on first use (or by :meth:`start`) and replaced after a
+    crash or timeout; ``preload`` names modules it imports as it starts (fn's module)."""
 
-    def __init__(self) -> None:
+    def __init__(self, preload: tuple[str, ...] = ()) -> None:
         self._proc: subprocess.Popen[bytes] | None = None
         self._conn: Any = None
+        self._preload = preload
+
+    def start(self) -> None:
+        """Start the worker process now, ahead of its first run (no-op when it runs)."""
+        if self._proc is None:
+            self._spawn()
 
     def call(self, job: Job, inputs: dict[str, Any]) -> Outcome:
         """Run ``job.fn(inputs)`` in the worker process and return its outcome.
@@ -152,7 +159,7 @@ class Sandbox:
         parent_conn, child_conn = multiprocessing.Pipe(duplex=True)
         fd = child_conn.fileno()
         self._proc = subprocess.Popen(
-            [sys.executable, child.__file__, str(fd)],
+            [sys.executable, child.__file__, str(fd), *self._preload],
             pass_fds=(fd,),
             env=worker_environment(),
             stdin=subprocess.DEVNULL,
