@@ -186,6 +186,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--baseline", metavar="TREE", help="older source tree, alternating")
+    parser.add_argument("--tree", metavar="TREE", help="the tree of 'now' (default: installed)")
     parser.add_argument("--save", metavar="JSON", help="also write every repeat's numbers here")
     parser.add_argument("--show", metavar="JSON", help="print the table of a --save file")
     parser.add_argument("--child", help=argparse.SUPPRESS)
@@ -197,7 +198,7 @@ def main() -> None:
     if args.show:
         print_table(json.loads(Path(args.show).read_text()))
         return
-    trees = {"baseline": args.baseline, "now": None} if args.baseline else {"now": None}
+    trees = {"baseline": args.baseline, "now": args.tree} if args.baseline else {"now": args.tree}
     saved: dict[str, Any] = {"study": args.study, "workers": args.workers, "results": {}}
     results: dict[str, list[dict[str, float]]] = saved["results"]
     results.update({name: [] for name in trees})
