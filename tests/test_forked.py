@@ -51,3 +51,33 @@ def test_a_child_that_dies_is_reported_not_waited_for() -> None:
 
     with pytest.raises(RuntimeError, match="exit code 3"):
         map_forked(die, [0, 1, 2, 3], 2)
+
+
+def test_ctrl_c_stops_the_parent_and_the_children_print_no_traceback(tmp_path) -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    script = tmp_path / "interrupted.py"
+    script.write_text(
+        "import time\n"
+        "from panto_doe.forked import map_forked\n"
+        "print('started', flush=True)\n"
+        "map_forked(lambda item: time.sleep(30), [0, 1], 2)\n"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, str(script)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, as a command started in a terminal
+    )
+    assert proc.stdout is not None and proc.stdout.readline() == "started\n"
+    time.sleep(1.0)  # the children are forked and sleeping
+    start = time.monotonic()
+    os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C reaches the whole group, children too
+    _, stderr = proc.communicate(timeout=20)
+    assert time.monotonic() - start < 10.0  # the children did not run to their end
+    assert proc.returncode != 0 and "KeyboardInterrupt" in stderr
+    assert "Process ForkProcess" not in stderr  # no child's traceback

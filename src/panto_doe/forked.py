@@ -15,6 +15,7 @@ runner's threads have ended.
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import sys
 import traceback
 from collections.abc import Callable, Sequence
@@ -68,7 +69,12 @@ def map_forked(fn: Callable[[Item], Result], items: Sequence[Item], workers: int
 
 
 def _serve(fn: Callable[[Any], Any], items: Sequence[Any], indices: range, out: Connection) -> None:
-    """Body of a child: send ``(index, True, result)`` or ``(index, False, exception)``."""
+    """Body of a child: send ``(index, True, result)`` or ``(index, False, exception)``.
+
+    Ctrl-C is the parent's to handle (it kills the children): a child ignores it, so that
+    it prints no traceback of its own.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     for index in indices:
         try:
             out.send((index, True, fn(items[index])))
