@@ -7,6 +7,11 @@ An exception raised in a child is raised again in the parent; a child that dies 
 RuntimeError. Where ``fork`` is not offered (Windows), or with one item or one worker, the
 items run here, one after the other: the results are the same, only the wall time differs.
 
+The parent's objects are frozen for the fork (:func:`gc.freeze`): a child's garbage
+collections then skip the inherited objects instead of walking, and thereby copying, the
+whole inherited heap (``python benchmarks/bench_analysis.py``: the CPU of the analysis
+forked and one after the other).
+
 Fork only where the parent runs no other threads (a thread holding a lock at the fork would
 leave the child's copy of that lock held forever): callers use it between stages, after the
 runner's threads have ended.
@@ -14,6 +19,7 @@ runner's threads have ended.
 
 from __future__ import annotations
 
+import gc
 import multiprocessing
 import signal
 import sys
@@ -51,14 +57,18 @@ def map_forked(fn: Callable[[Item], Result], items: Sequence[Item], workers: int
     for stream in (sys.stdout, sys.stderr):
         stream.flush()  # a child flushes its copy of the buffers at exit: no double output
     children, readers = [], []
-    for k in range(processes):
-        reader, writer = context.Pipe(duplex=False)
-        indices = range(k, len(items), processes)
-        child = context.Process(target=_serve, args=(fn, items, indices, writer), daemon=True)
-        child.start()
-        writer.close()
-        children.append(child)
-        readers.append(reader)
+    gc.freeze()  # the children's collections skip the parent's objects (see the docstring)
+    try:
+        for k in range(processes):
+            reader, writer = context.Pipe(duplex=False)
+            indices = range(k, len(items), processes)
+            child = context.Process(target=_serve, args=(fn, items, indices, writer), daemon=True)
+            child.start()
+            writer.close()
+            children.append(child)
+            readers.append(reader)
+    finally:
+        gc.unfreeze()
     try:
         return _collect(children, readers, len(items))
     finally:

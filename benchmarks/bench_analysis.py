@@ -1,0 +1,78 @@
+"""CPU of a study's analysis stage, its responses one after the other or on forked processes.
+
+The reference study (``larsson_drugge_table3``, 3 responses, 5 figures each) is designed into
+a temporary folder and given responses without simulating (the seed's Table 3 values and two
+functions of them, as in ``tests/study/test_parallel_analysis.py``); then its analysis is run
+``--repeats`` times for each number of workers, alternating, in this process after the
+imports a study has made by then. CPU = this process + its ended children (the forked
+analysis processes), medians; wall time beside it (on a shared machine it counts waiting).
+
+Usage::
+
+    python benchmarks/bench_analysis.py --repeats 5
+"""
+
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+import panto_doe.doe.analysis  # imported during the runs of a study
+import panto_doe.report.html  # noqa: F401
+from panto_doe.report.reference import TABLE3_VALUES_N
+from panto_doe.study import design, validate
+from panto_doe.study.analysis import analyse
+
+STUDY = Path(__file__).parents[1] / "studies" / "larsson_drugge_table3.yaml"
+
+
+def cpu_s() -> float:
+    """CPU of this process and its ended children."""
+    own, children = (
+        resource.getrusage(w) for w in (resource.RUSAGE_SELF, resource.RUSAGE_CHILDREN)
+    )
+    return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
+
+
+def once(folder: Path, workers: int) -> tuple[float, float]:
+    """(CPU, wall) of one analysis of the study in ``folder`` with ``workers``."""
+    runs = pd.read_csv(folder / "design.csv").sort_values("std_order")
+    runs["sum_std_N"] = np.asarray(TABLE3_VALUES_N, dtype=float)
+    runs["total.mean_N"] = 100.0 + 0.5 * runs["sum_std_N"] + 3.0 * runs["C"]
+    runs["total.std_N"] = runs["sum_std_N"] / 2.0 - 0.1 * runs["K"]
+    runs["status"] = "ok"
+    loaded, table = validate(STUDY)
+    cpu, wall = cpu_s(), time.perf_counter()
+    analyse(loaded, folder, runs, table, workers=workers)
+    return cpu_s() - cpu, time.perf_counter() - wall
+
+
+def main() -> None:
+    """Print the median CPU and wall time per number of workers."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--workers", type=int, nargs="+", default=[1, 2, 3])
+    args = parser.parse_args()
+    times: dict[int, list[tuple[float, float]]] = {w: [] for w in args.workers}
+    with tempfile.TemporaryDirectory() as temporary:
+        folder = design(STUDY, Path(temporary) / "t3")
+        for _ in range(args.repeats):
+            for workers in args.workers:
+                times[workers].append(once(folder, workers))
+    print(f"analysis of {STUDY.stem} (3 responses), {args.repeats} repeats, medians")
+    print(f"{'workers':<10}{'CPU [s]':>10}{'wall [s]':>10}{'CPU ratio':>11}")
+    first = statistics.median(c for c, _ in times[args.workers[0]])
+    for workers, xs in times.items():
+        cpu, wall = (statistics.median(x[i] for x in xs) for i in (0, 1))
+        print(f"{workers:<10}{cpu:10.2f}{wall:10.2f}{cpu / first:11.2f}")
+
+
+if __name__ == "__main__":
+    main()
