@@ -1,5 +1,5 @@
 """``plots.save_figure``: one tight-box measurement for both formats, the same PNG as
-matplotlib's own ``bbox_inches="tight"``."""
+matplotlib's own ``bbox_inches="tight"``, the same bytes for the same figure."""
 
 from __future__ import annotations
 
@@ -31,6 +31,15 @@ def test_png_is_the_one_savefig_tight_writes(tmp_path: Path) -> None:
     written = plots.save_figure(_figure(), tmp_path / "panels")
     assert [p.name for p in written] == ["panels.png", "panels.svg"]
     reference = io.BytesIO()
-    _figure().savefig(reference, format="png", dpi=plots.DPI, bbox_inches="tight")
+    _figure().savefig(
+        reference, format="png", dpi=plots.DPI, bbox_inches="tight", metadata=plots.METADATA["png"]
+    )
     assert (tmp_path / "panels.png").read_bytes() == reference.getvalue()
     assert (tmp_path / "panels.svg").read_text().lstrip().startswith("<?xml")
+
+
+def test_the_same_figure_gives_the_same_bytes_in_both_formats(tmp_path: Path) -> None:
+    first = [p.read_bytes() for p in plots.save_figure(_figure(), tmp_path / "a")]
+    second = [p.read_bytes() for p in plots.save_figure(_figure(), tmp_path / "b")]
+    assert first == second  # no date stamp, fixed SVG ids
+    assert b"<dc:date>" not in first[1]
