@@ -38,7 +38,7 @@ from panto_doe.results_folder import (
     LOCK_FILE,
     RUNS_FILE,
 )
-from panto_doe.study.analysis import analyse
+from panto_doe.study.analysis import analyse, analyses_of
 from panto_doe.study.binding import DesignTable, design_table, run_inputs
 from panto_doe.study.loading import LoadedStudy, load_parameters, load_study
 from panto_doe.study.lock import lock_document, write_lock
@@ -57,9 +57,11 @@ RECORD_COLUMNS = ("status", "error", "wall_time_s", "host")
 #: still reads and checks the study.
 WORKER_PRELOAD = ("panto_doe.model.evaluate",)
 
-#: What the analysis and report stages import (statsmodels, scipy.stats, matplotlib: ≈ 1.2 s
-#: CPU), imported while the runs execute, when this process only waits for results.
-AFTER_RUNS_MODULES = ("panto_doe.doe.analysis", "panto_doe.report.html")
+#: What the report (matplotlib: ≈ 0.7 s CPU) and the analysis (statsmodels, scipy.stats:
+#: ≈ 0.8 s) import: imported while the runs execute, when this process only waits for
+#: results; the analysis only for a study that has analyses.
+REPORT_MODULES = ("panto_doe.report.html",)
+ANALYSIS_MODULES = ("panto_doe.doe.analysis",)
 
 
 @dataclass(frozen=True)
@@ -267,7 +269,7 @@ def execute(
         and (hit := cache.load(cache_key(inputs[i], salt))) is not None
         and hit.status != "ok"
     ]
-    with _importing(AFTER_RUNS_MODULES):
+    with _importing(REPORT_MODULES + (ANALYSIS_MODULES if analyses_of(loaded) else ())):
         batch = run_batch(
             _evaluate(parameters),
             [inputs[i] for i in order],
