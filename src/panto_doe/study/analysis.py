@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import functools
 import itertools
+import operator
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +29,9 @@ from panto_doe.study.binding import DesignTable
 from panto_doe.study.checks import levels_per_factor
 from panto_doe.study.loading import LoadedStudy
 from panto_doe.study.table3 import compares_with_table3, write_table3
+
+#: Figures still to draw: each call draws and writes one and returns its paths.
+Figures = list[Callable[[], list[Path]]]
 
 
 def analyses_of(loaded: LoadedStudy) -> list[str]:
@@ -66,10 +71,13 @@ def _factorial(
     response: str,
     folder: Path,
     source: str,
+    figures: Figures,
 ) -> pd.DataFrame:
-    """Effects, Lenth and ANOVA of ``response`` on the coded design; the effects table."""
+    """Effects, Lenth and ANOVA of ``response`` on the coded design; the effects table. Its
+    figures are added to ``figures``, to be drawn later."""
     # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis import analyze_factorial, write_analysis
+    from panto_doe.doe.analysis.factorial import figure_jobs
 
     names = [f.name for f in loaded.study.factors]
     coded = table.coded[["run_id", "std_order", *names]]  # type: ignore[index]  # factorial
@@ -85,13 +93,17 @@ def _factorial(
         natural_levels=_natural_levels(table, names),
         source=source,
     )
-    write_analysis(
-        result, folder, units=factor_units(loaded), response_unit=response_unit(response)
-    )
+    units, unit = factor_units(loaded), response_unit(response)
+    write_analysis(result, folder, plots=False, units=units, response_unit=unit)
+    figures += figure_jobs(result, folder, units=units, response_unit=unit)
     return result.effects_table()
 
 
-def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
+def _response_surface(
+    loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path, figures: Figures
+) -> None:
+    """The fitted surface of ``response``, its canonical analysis and ridge; its contour
+    and residual figures added to ``figures``."""
     # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
     from panto_doe.doe.analysis.factorial import dumps_strict
     from panto_doe.doe.plots import PlotLabels, contour_plot, residual_plots
@@ -127,11 +139,15 @@ def _response_surface(loaded: LoadedStudy, runs: pd.DataFrame, response: str, fo
     )
     labels = PlotLabels(units=factor_units(loaded), response_unit=unit)
     for a, b in itertools.combinations(factors, 2):
-        contour_plot(
-            surface, folder / f"contour_{a}_{b}", pair=(a, b), labels=labels, runs_coded=runs_coded
+        stem = folder / f"contour_{a}_{b}"
+        figures.append(
+            functools.partial(
+                contour_plot, surface, stem, pair=(a, b), labels=labels, runs_coded=runs_coded
+            )
         )
     order = runs.loc[finite, RUN_ORDER].to_numpy(dtype=float) if RUN_ORDER in runs else None
-    residual_plots(surface.anova, folder / "response_surface_residuals", order, unit=unit)
+    residuals = folder / "response_surface_residuals"
+    figures.append(functools.partial(residual_plots, surface.anova, residuals, order, unit=unit))
     write_ridge(surface, canonical["region_radius_coded"], folder)
 
 
@@ -152,18 +168,21 @@ def _analyse_response(
     runs: pd.DataFrame,
     table: DesignTable,
     response: str,
+    figures: Figures,
 ) -> tuple[pd.DataFrame | None, InputError | None]:
-    """Write the analyses of one response into its folder; return the effects table of a
-    two-level analysis (None otherwise) and the InputError it raised (None: none)."""
+    """Write the analyses of one response into its folder (its figures added to
+    ``figures``); return the effects table of a two-level analysis (None otherwise) and the
+    InputError it raised (None: none)."""
     models = analyses_of(loaded)
     responses = list(loaded.study.responses)
     folder = analysis_dir(out_dir, response, responses)
     effects = None
     try:
         if "effects" in models or "anova" in models:
-            effects = _factorial(loaded, runs, table, response, folder, str(out_dir / RUNS_FILE))
+            source = str(out_dir / RUNS_FILE)
+            effects = _factorial(loaded, runs, table, response, folder, source, figures)
         if "response_surface" in models:
-            _response_surface(loaded, runs, response, folder)
+            _response_surface(loaded, runs, response, folder, figures)
         if "sensitivity" in models:
             _sensitivity(loaded, runs, response, folder)
     except InputError as error:
@@ -183,9 +202,10 @@ def analyse(
     """Analyse the run table ``runs`` (as written to ``out_dir/runs.csv``) of the design
     ``table`` for every response of the study; two-level analyses use the coded design.
 
-    The responses are analysed side by side on up to ``workers`` forked processes
-    (:func:`panto_doe.forked.map_forked`; each writes only its own folder), the files
-    of the whole study (Table 3, desirability) here afterwards.
+    The numbers and tables of every response come first (a small part of the stage's
+    time), then all their figures (most of it) are drawn side by side on up to ``workers``
+    forked processes (:func:`panto_doe.forked.map_forked`; each figure writes its own
+    files): the same files as one after the other (``python benchmarks/bench_analysis.py``).
 
     When runs failed, an analysis that the lost runs make impossible is not an input error:
     its message is returned and written to ``analysis_errors.txt`` (shown in the report).
@@ -196,11 +216,9 @@ def analyse(
     problems: list[str] = []
     models = analyses_of(loaded)
     study = loaded.study
-    responses = list(study.responses) if models else []
-    outcomes = map_forked(
-        functools.partial(_analyse_response, loaded, out_dir, runs, table), responses, workers
-    )
-    for response, (effects, error) in zip(responses, outcomes, strict=True):
+    figures: Figures = []
+    for response in list(study.responses) if models else []:
+        effects, error = _analyse_response(loaded, out_dir, runs, table, response, figures)
         if effects is not None and compares_with_table3(study.reference, response):
             write_table3(out_dir, effects, runs)
         if error is None:
@@ -215,6 +233,7 @@ def analyse(
             f"{out_dir / RUNS_FILE}",
             allowed="analysis models and pooling that fit the design",
         ) from None
+    map_forked(operator.call, figures, workers)
     if "response_surface" in models and not problems:
         # deferred: study.optimize loads doe.analysis (statsmodels, scipy.stats: ~1.5 s CPU)
         from panto_doe.study.optimize import write_desirability

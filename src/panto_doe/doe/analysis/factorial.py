@@ -35,8 +35,9 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -520,6 +521,24 @@ def write_analysis(
         (out / "alias_structure.csv").unlink(missing_ok=True)
     if not plots:
         return written
+    for job in figure_jobs(result, out, units=units, response_unit=response_unit):
+        written += job()
+    return written
+
+
+def figure_jobs(
+    result: FactorialAnalysis,
+    out_dir: str | Path,
+    *,
+    units: Mapping[str, str] | None = None,
+    response_unit: str | None = None,
+) -> list[Callable[[], list[Path]]]:
+    """The plots :func:`write_analysis` writes, as calls that each draw and write one figure
+    (half-normal, Pareto, main effects, interactions when the design estimates any,
+    residuals) and return its paths; independent of one another, so a caller may run them
+    in any order or process."""
+    out = Path(out_dir)
+    effects = result.effects
     data = effects.data
     factors, response = list(effects.factors), effects.response
     natural = {
@@ -537,21 +556,31 @@ def write_analysis(
         for t in effects.table["term"]
         if t.count(":") == 1 and " = " in titles.get(tuple(t.split(":")), "")
     }
-    written += half_normal_plot(effects, result.lenth, out / "half_normal", labels=labels)
-    written += pareto_plot(
-        effects, result.lenth, out / "pareto", labels=labels, term_labels=term_labels
-    )
-    written += main_effects_plot(data, factors, response, out / "main_effects", labels=labels)
-    if pairs:
-        written += interaction_plot(
-            data,
-            factors,
-            response,
-            out / "interactions",
-            pairs=pairs,
-            titles=titles,
-            labels=labels,
-        )
     order = data[RUN_ORDER].to_numpy(dtype=float) if RUN_ORDER in data else None
-    written += residual_plots(result.anova, out / "residuals", order, unit=response_unit)
-    return written
+    jobs = [
+        partial(half_normal_plot, effects, result.lenth, out / "half_normal", labels=labels),
+        partial(
+            pareto_plot,
+            effects,
+            result.lenth,
+            out / "pareto",
+            labels=labels,
+            term_labels=term_labels,
+        ),
+        partial(main_effects_plot, data, factors, response, out / "main_effects", labels=labels),
+    ]
+    if pairs:
+        jobs.append(
+            partial(
+                interaction_plot,
+                data,
+                factors,
+                response,
+                out / "interactions",
+                pairs=pairs,
+                titles=titles,
+                labels=labels,
+            )
+        )
+    jobs.append(partial(residual_plots, result.anova, out / "residuals", order, unit=response_unit))
+    return jobs
