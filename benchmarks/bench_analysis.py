@@ -1,8 +1,8 @@
 """CPU of a study's analysis stage, its responses one after the other or on forked processes.
 
 The reference study (``larsson_drugge_table3``, 3 responses, 5 figures each) is designed into
-a temporary folder and given responses without simulating (the seed's Table 3 values and two
-functions of them, as in ``tests/study/test_parallel_analysis.py``); then its analysis is run
+a temporary folder and given responses without simulating (``seeded_runs`` of
+``tests/study/test_parallel_analysis.py``: the seed's Table 3 values); then its analysis is run
 ``--repeats`` times for each number of workers, alternating, in this process after the
 imports a study has made by then. CPU = this process + its ended children (the forked
 analysis processes), medians; wall time beside it (on a shared machine it counts waiting).
@@ -15,18 +15,17 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import resource
 import statistics
 import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 import panto_doe.doe.analysis  # imported during the runs of a study
 import panto_doe.report.html  # noqa: F401
-from panto_doe.report.reference import TABLE3_VALUES_N
 from panto_doe.study import design, validate
 from panto_doe.study.analysis import analyse
 
@@ -41,13 +40,19 @@ def cpu_s() -> float:
     return own.ru_utime + own.ru_stime + children.ru_utime + children.ru_stime
 
 
+def seeded_runs(folder: Path) -> pd.DataFrame:
+    """The runs of ``tests/study/test_parallel_analysis.py`` (loaded from that file)."""
+    path = Path(__file__).parents[1] / "tests" / "study" / "test_parallel_analysis.py"
+    spec = importlib.util.spec_from_file_location("test_parallel_analysis", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.seeded_runs(folder)
+
+
 def once(folder: Path, workers: int) -> tuple[float, float]:
     """(CPU, wall) of one analysis of the study in ``folder`` with ``workers``."""
-    runs = pd.read_csv(folder / "design.csv").sort_values("std_order")
-    runs["sum_std_N"] = np.asarray(TABLE3_VALUES_N, dtype=float)
-    runs["total.mean_N"] = 100.0 + 0.5 * runs["sum_std_N"] + 3.0 * runs["C"]
-    runs["total.std_N"] = runs["sum_std_N"] / 2.0 - 0.1 * runs["K"]
-    runs["status"] = "ok"
+    runs = seeded_runs(folder)
     loaded, table = validate(STUDY)
     cpu, wall = cpu_s(), time.perf_counter()
     analyse(loaded, folder, runs, table, workers=workers)

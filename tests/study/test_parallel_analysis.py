@@ -17,16 +17,23 @@ from panto_doe.study.analysis import analyse
 STUDY = Path(__file__).parents[2] / "studies" / "larsson_drugge_table3.yaml"
 
 
-def analysed(out: Path, workers: int) -> Path:
-    """The Table 3 study with the seed's values as responses, analysed with ``workers``."""
-    folder = design(STUDY, out)
+def seeded_runs(folder: Path) -> pd.DataFrame:
+    """Runs of the Table 3 study designed in ``folder``, without simulating: the seed's
+    values as ``sum_std_N`` and two functions of them and the factors as the other two
+    responses (also used by benchmarks/bench_analysis.py)."""
     runs = pd.read_csv(folder / "design.csv").sort_values("std_order")
     runs["sum_std_N"] = np.asarray(TABLE3_VALUES_N, dtype=float)
     runs["total.mean_N"] = 100.0 + 0.5 * runs["sum_std_N"] + 3.0 * runs["C"]
     runs["total.std_N"] = runs["sum_std_N"] / 2.0 - 0.1 * runs["K"]
     runs["status"] = "ok"
+    return runs
+
+
+def analysed(out: Path, workers: int) -> Path:
+    """The Table 3 study with :func:`seeded_runs`, analysed with ``workers``."""
+    folder = design(STUDY, out)
     loaded, table = validate(STUDY)
-    assert analyse(loaded, folder, runs, table, workers=workers) == []
+    assert analyse(loaded, folder, seeded_runs(folder), table, workers=workers) == []
     return folder
 
 
