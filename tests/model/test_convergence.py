@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
-from panto_doe.model import RunConditions, load_parameter_set, simulate
+from panto_doe.model import RunConditions, load_parameter_set, load_table2_ranges, simulate
 
 PARAMS = load_parameter_set("larsson_drugge_table1")
 
@@ -45,5 +47,25 @@ def test_friction_regularisation_halving_changes_sigma_by_less_than_1_percent():
         change = 100 * (s1 / s2 - 1)
         print(f"v_reg {v_reg} vs {v_reg / 2} {strip}: sigma {s1:.4f}/{s2:.4f} ({change:+.3f} %)")
         # 1 %: same criterion as for the time step; friction is the least smooth force law
+        assert m1 == pytest.approx(m2, rel=0.01)
+        assert s1 == pytest.approx(s2, rel=0.01)
+
+
+def test_default_step_is_converged_where_a_strip_loses_contact():
+    """Default settings against a quarter of the step at a least-damped Table 2 corner
+    (C−K−F−S−, every factor at its low level of data/table2_ranges.yaml) at 300 km/h, where the rear
+    strip loses contact (~5.6 % of the window). Six spans, window spans 4–6 (the contact
+    losses begin in span 4): ~5 CPU-s. Measured: the old 5e-4 s step is +1.6 % / −1.4 % off in
+    σ here, the default 2.5e-4 s +0.42 % / −0.35 % (benchmarks/contact_loss_probe.py explains
+    the error: the 45–60 Hz strip modes on the penalty contact)."""
+    params = PARAMS.with_overrides({r.path: r.low for r in load_table2_ranges().values()})
+    run = RunConditions(speed_kmh=300.0, n_spans=6, eval_spans=(4, 6))
+    coarse = simulate(params, run)
+    fine = simulate(params, dataclasses.replace(run, time_step_s=run.time_step_s / 4))
+    assert fine.metrics["rear"]["loss_share"] > 0.0  # the case this test is about
+    for strip in ("front", "rear"):
+        (m1, s1), (m2, s2) = _stats(coarse)[strip], _stats(fine)[strip]
+        print(f"{strip}: F_m {m1:.4f}/{m2:.4f}, sigma {s1:.4f}/{s2:.4f}")
+        # 1 %: issue 12's convergence goal for F_m and σ at the default step against h/4
         assert m1 == pytest.approx(m2, rel=0.01)
         assert s1 == pytest.approx(s2, rel=0.01)

@@ -23,18 +23,23 @@ MIN_SPANS = 3
 MAX_SPANS = 200
 #: Solver steps [s] the model is verified at: h ≤ 1e-3 s is the largest step shown
 #: converged at the seed's Table 1 values (F_m and σ move < 1 % when it is halved:
-#: tests/model/test_convergence.py, tests/model/test_fe_convergence.py); h ≥ 1e-4 s the
-#: smallest step run and measured (data/model_assumptions.md down to 1.25e-4 s,
-#: benchmarks/bench_model.py at 1e-4 s).
-TIME_STEP_RANGE_S = (1e-4, 1e-3)
+#: tests/model/test_convergence.py, tests/model/test_fe_convergence.py); h ≥ 3.125e-5 s the
+#: smallest step run and measured (benchmarks/contact_loss_probe.py: the four Table 2
+#: corners of issue 12 at 5e-4 … 3.125e-5 s, the defaults' quarter step 6.25e-5 s among them).
+TIME_STEP_RANGE_S = (3.125e-5, 1e-3)
 #: Default solver step [s] of every run (simulate, studies, discrepancy workflow). At the
-#: Table 2 corners the strips hit the end stops and lose contact, and h = 1e-3 s is 6–8 % off
-#: there (seed Table 3 runs 9 and 11; C−K+F−S+ at 220 km/h: 58.94 N at 1e-3 s, 63.76 N at
-#: 5e-4 s, 64.22 N at 2.5e-4 s). 5e-4 s against a quarter of it
-#: (benchmarks/convergence_defaults.py): F_m within 0.7 % everywhere, σ within 1 % at Table 1
-#: and 62 of the 68 corner values; the six others, at C− F− where the strips lose contact,
-#: 1.2–19 % off and not smooth in h (data/model_assumptions.md).
-DEFAULT_TIME_STEP_S = 5e-4
+#: Table 2 corners h = 1e-3 s is 6–8 % off (seed Table 3 runs 9 and 11), and 5e-4 s is 1.9–2.8 %
+#: off in σ at C−K−F−S+ 220 km/h and C−K−F−S− 300 km/h (the least-damped corners) against a
+#: quarter of it (benchmarks/convergence_defaults.py). There the error is a smooth step error
+#: of the lightly damped 45–60 Hz strip modes on the penalty contact (√(k_c/m_strip)/2π ≈ 44 Hz),
+#: ~2nd order (RMS force difference 1.19/0.38/0.11 N at 5e-4/2.5e-4/1.25e-4 s against
+#: 3.125e-5 s), present before any contact loss and absent from the 0–20 Hz band (≤ 0.13 %);
+#: spectral radius (0.9/0.98/1.0) and Newton tolerance (1e-4/1e-6) do not move it
+#: (benchmarks/contact_loss_probe.py). 2.5e-4 s resolves those modes (ωh ≈ 0.07–0.09):
+#: within 0.7 % of a quarter step there. C−K+F−S− 300 km/h is not converged by any step: its
+#: bouncing is chaotic (a 1e-6 preload change grows ~700× a second), so a two-span σ there is
+#: one sample of a scattered statistic (data/model_assumptions.md).
+DEFAULT_TIME_STEP_S = 2.5e-4
 #: Default Newton relative tolerance: 1e-4 instead of 1e-5 moves σ by −0.11 % at C−K+F−S+
 #: 220 km/h and F_m and σ by ≤ 0.01 % at Table 1 (data/model_assumptions.md;
 #: benchmarks/bench_model.py, lever ``tolerance``), and saves ~10 % of the CPU time.
@@ -121,7 +126,7 @@ def check_time_step(time_step_s: object) -> float:
             field="run.time_step_s",
             value=time_step_s,
             allowed=f"{low:g} ≤ h ≤ {high:g} s (h ≤ 1e-3 s converged within 1 % at Table 1 "
-            "when halved, tests/model/test_convergence.py; 1e-4 s the smallest step measured)",
+            f"when halved, tests/model/test_convergence.py; {low:g} s the smallest step measured)",
         )
     return float(time_step_s)
 

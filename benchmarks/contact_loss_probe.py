@@ -1,0 +1,142 @@
+"""Why the defaults missed at four Table 2 corners (issue 12, goal 1): step, tolerance, chaos.
+
+Runs the four corner × speed cells that missed the 1 % goal at h = 5e-4 s (C−K+F−S+ and
+C−K−F−S+ at 220 km/h, C−K+F−S− and C−K−F−S− at 300 km/h; WBL88 on the lumped line, 12 spans,
+the two middle spans evaluated) and compares every run with the finest one of its cell.
+
+``--mode steps`` (default): h = 5e-4 … 3.125e-5 s at the default Newton tolerance, and 5e-4
+and 1.25e-4 s at a Newton tolerance of 1e-6. ``--mode perturb``: at fixed small steps
+(1.25e-4, 6.25e-5 s) the preload changed by a relative 1e-6, −1e-6 and 1e-4; the reference
+of a cell is then its unperturbed run at the same step. Separating (a) step error, (b) Newton
+tolerance and (c) sensitivity of the trajectory itself: (a) converges smoothly in h, (b) moves
+with the tolerance, (c) moves as much under a tiny perturbation at a fixed step.
+
+Per run and strip: σ [N] and its deviation from the reference [%], the same of the 0–20 Hz
+filtered force (EN 50318's band), the RMS force difference over the whole record [N], the first
+time the forces part by more than 5 N, and the contact losses (force 0 after > 0) in the window.
+``--growth`` adds, per perturbed run, the largest force difference in each 0.5 s of the record
+(exponential growth that saturates: chaos; growth that decays again: a transient sensitivity).
+
+Usage: ``python benchmarks/contact_loss_probe.py [--mode steps|perturb] [--workers 2] [--growth]``
+(steps ≈ 160 CPU-s, perturb ≈ 170 CPU-s).
+"""
+
+from __future__ import annotations
+
+import argparse
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+import numpy as np
+from convergence_defaults import table2_corners
+
+from panto_doe.model import RunConditions, build_model, load_parameter_set
+from panto_doe.model.filters import lowpass
+from panto_doe.model.simulate import end_time_s, run_model, solver_settings
+
+CELLS = (("C-K+F-S+", 220.0), ("C-K+F-S-", 300.0), ("C-K-F-S+", 220.0), ("C-K-F-S-", 300.0))
+STEPS_S = (5e-4, 2.5e-4, 1.25e-4, 6.25e-5, 3.125e-5)
+PERTURB_STEPS_S = (1.25e-4, 6.25e-5)
+PERTURBATIONS = (1e-6, -1e-6, 1e-4)  # relative change of head_suspension.preload_N
+STRIPS = ("front", "rear")
+PARTING_N = 5.0  # a force difference well above the ~1 N step error of a converged pair
+EN50318_BAND_HZ = 20.0
+
+Task = tuple[str, float, float, float, float]  # corner, speed, step, Newton tol, perturbation
+
+
+def _tasks(mode: str) -> list[Task]:
+    """(corner, speed, step, tolerance, preload perturbation) of every run of ``mode``."""
+    tol = RunConditions(speed_kmh=1.0).newton_relative_tolerance
+    if mode == "steps":
+        runs = [(h, tol) for h in STEPS_S] + [(5e-4, 1e-6), (1.25e-4, 1e-6)]
+        return [(c, v, h, t, 0.0) for c, v in CELLS for h, t in runs]
+    return [
+        (c, v, h, tol, d) for c, v in CELLS for h in PERTURB_STEPS_S for d in (0.0, *PERTURBATIONS)
+    ]
+
+
+def _run(task: Task) -> dict[str, Any]:
+    """Contact-force series (1 kHz) and window of one run."""
+    corner, speed, step, tol, perturbation = task
+    overrides = dict(table2_corners())[corner]
+    params = load_parameter_set("larsson_drugge_table1").with_overrides(overrides)
+    preload = params.head_suspension.preload_N * (1.0 + perturbation)
+    params = params.with_overrides({"head_suspension.preload_N": preload})
+    run = RunConditions(
+        speed_kmh=speed, time_step_s=step, newton_relative_tolerance=tol, time_limit_s=3600.0
+    )
+    model = build_model(params, run)
+    try:
+        ts = run_model(model, solver_settings(run, end_time_s(model), model))
+    finally:
+        model.reset()
+    span = params.catenary.span_length_m
+    x = ts["position_m"].to_numpy()
+    window = (x >= run.eval_spans[0] * span) & (x < run.eval_spans[1] * span)
+    forces = {s: ts[f"contact_force_{s}_N"].to_numpy() for s in STRIPS}
+    return {"task": task, "t": ts["time_s"].to_numpy(), "window": window, "forces": forces}
+
+
+def _sigma(run: dict[str, Any], strip: str, band_hz: float = 0.0) -> float:
+    force = run["forces"][strip]
+    if band_hz > 0:
+        force = lowpass(run["t"], force, band_hz)
+    return float(np.std(force[run["window"]]))
+
+
+def _losses(run: dict[str, Any], strip: str) -> int:
+    in_contact = run["forces"][strip][run["window"]] > 0.0
+    return int(np.sum(in_contact[:-1] & ~in_contact[1:]))
+
+
+def _compare(run: dict[str, Any], ref: dict[str, Any], strip: str) -> str:
+    """One strip's row cells: σ, deviations (raw and 0–20 Hz), RMS difference, parting."""
+    diff = run["forces"][strip] - ref["forces"][strip]
+    parted = np.nonzero(np.abs(diff) > PARTING_N)[0]
+    part = f"{ref['t'][parted[0]]:6.2f}" if parted.size else "     -"
+    s, s_ref = _sigma(run, strip), _sigma(ref, strip)
+    band = 100 * (_sigma(run, strip, EN50318_BAND_HZ) / _sigma(ref, strip, EN50318_BAND_HZ) - 1)
+    rms = float(np.sqrt(np.mean(diff**2)))
+    return f"{s:7.3f} {100 * (s / s_ref - 1):+7.2f} {band:+7.2f} {rms:6.2f} {part}"
+
+
+def _growth(run: dict[str, Any], ref: dict[str, Any], strip: str) -> str:
+    t, diff = ref["t"], np.abs(run["forces"][strip] - ref["forces"][strip])
+    edges = np.arange(0.0, t[-1], 0.5)
+    return " ".join(f"{diff[(t >= a) & (t < a + 0.5)].max():.0e}" for a in edges)
+
+
+def _reference(runs: list[dict[str, Any]], run: dict[str, Any], mode: str) -> dict[str, Any]:
+    """The finest default-tolerance run of the cell (steps) or its unperturbed run (perturb)."""
+    corner, speed, step, _, _ = run["task"]
+    same = [r for r in runs if r["task"][:2] == (corner, speed)]
+    if mode == "steps":
+        return min(same, key=lambda r: (r["task"][2], -r["task"][3]))
+    return next(r for r in same if r["task"][2] == step and r["task"][4] == 0.0)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--mode", choices=("steps", "perturb"), default="steps")
+    parser.add_argument("--workers", type=int, default=2, help="worker processes")
+    parser.add_argument("--growth", action="store_true", help="force difference per 0.5 s")
+    args = parser.parse_args()
+    with ProcessPoolExecutor(args.workers) as pool:
+        runs = list(pool.map(_run, _tasks(args.mode)))
+    print(f"mode {args.mode}; per strip: sigma [N], dsig %, dsig 0-20 Hz %, RMS dF [N], part [s]")
+    print(f"{'cell':<13} {'h s':>9} {'tol':>6} {'dP/P':>6} {'losses f/r':>10}  front | rear")
+    for run in runs:
+        corner, speed, step, tol, perturbation = run["task"]
+        ref = _reference(runs, run, args.mode)
+        cells = " | ".join(_compare(run, ref, s) for s in STRIPS)
+        losses = f"{_losses(run, 'front')}/{_losses(run, 'rear')}"
+        label = f"{corner} {speed:3.0f} {step:9.3g} {tol:6.0e} {perturbation:+6.0e}"
+        print(f"{label} {losses:>10}  {cells}")
+        if args.growth and run is not ref:
+            for strip in STRIPS:
+                print(f"    max |dF| per 0.5 s, {strip}: {_growth(run, ref, strip)}")
+
+
+if __name__ == "__main__":
+    main()
