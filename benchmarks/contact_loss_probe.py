@@ -7,7 +7,10 @@ the two middle spans evaluated) and compares every run with the finest one of it
 ``--mode steps`` (default): h = 5e-4 … 3.125e-5 s at the default Newton tolerance, and 5e-4
 and 1.25e-4 s at a Newton tolerance of 1e-6. ``--mode perturb``: at fixed small steps
 (1.25e-4, 6.25e-5 s) the preload changed by a relative 1e-6, −1e-6 and 1e-4; the reference
-of a cell is then its unperturbed run at the same step. Separating (a) step error, (b) Newton
+of a cell is then its unperturbed run at the same step. ``--mode settings``: the two cells
+that converge smoothly at 5e-4 and 1.25e-4 s with the generalized-α spectral radius 0.98 and
+1.0 (default 0.9: numerical damping) and without stagger; the reference of a run is the
+1.25e-4 s run of the same variant. Separating (a) step error, (b) Newton
 tolerance and (c) sensitivity of the trajectory itself: (a) converges smoothly in h, (b) moves
 with the tolerance, (c) moves as much under a tiny perturbation at a fixed step.
 
@@ -18,7 +21,7 @@ time the forces part by more than 5 N, and the contact losses (force 0 after > 0
 (exponential growth that saturates: chaos; growth that decays again: a transient sensitivity).
 
 Usage: ``python benchmarks/contact_loss_probe.py [--mode steps|perturb] [--workers 2] [--growth]``
-(steps ≈ 160 CPU-s, perturb ≈ 170 CPU-s).
+(steps ≈ 160 CPU-s, perturb ≈ 170 CPU-s, settings ≈ 60 CPU-s).
 """
 
 from __future__ import annotations
@@ -42,29 +45,51 @@ STRIPS = ("front", "rear")
 PARTING_N = 5.0  # a force difference well above the ~1 N step error of a converged pair
 EN50318_BAND_HZ = 20.0
 
-Task = tuple[str, float, float, float, float]  # corner, speed, step, Newton tol, perturbation
+SMOOTH_CELLS = (("C-K-F-S+", 220.0), ("C-K-F-S-", 300.0))
+#: variants of --mode settings: (spectral radius, stagger on)
+SETTINGS = ((0.9, True), (0.98, True), (1.0, True), (0.9, False))
+
+#: corner, speed, step, Newton tolerance, preload perturbation, spectral radius, stagger on
+Task = tuple[str, float, float, float, float, float, bool]
 
 
 def _tasks(mode: str) -> list[Task]:
-    """(corner, speed, step, tolerance, preload perturbation) of every run of ``mode``."""
-    tol = RunConditions(speed_kmh=1.0).newton_relative_tolerance
+    """Every run of ``mode`` (:data:`Task`)."""
+    default = RunConditions(speed_kmh=1.0)
+    tol, radius = default.newton_relative_tolerance, default.spectral_radius
     if mode == "steps":
         runs = [(h, tol) for h in STEPS_S] + [(5e-4, 1e-6), (1.25e-4, 1e-6)]
-        return [(c, v, h, t, 0.0) for c, v in CELLS for h, t in runs]
+        return [(c, v, h, t, 0.0, radius, True) for c, v in CELLS for h, t in runs]
+    if mode == "settings":
+        return [
+            (c, v, h, tol, 0.0, rho, stagger)
+            for c, v in SMOOTH_CELLS
+            for rho, stagger in SETTINGS
+            for h in (5e-4, 1.25e-4)
+        ]
     return [
-        (c, v, h, tol, d) for c, v in CELLS for h in PERTURB_STEPS_S for d in (0.0, *PERTURBATIONS)
+        (c, v, h, tol, d, radius, True)
+        for c, v in CELLS
+        for h in PERTURB_STEPS_S
+        for d in (0.0, *PERTURBATIONS)
     ]
 
 
 def _run(task: Task) -> dict[str, Any]:
     """Contact-force series (1 kHz) and window of one run."""
-    corner, speed, step, tol, perturbation = task
+    corner, speed, step, tol, perturbation, radius, stagger = task
     overrides = dict(table2_corners())[corner]
     params = load_parameter_set("larsson_drugge_table1").with_overrides(overrides)
     preload = params.head_suspension.preload_N * (1.0 + perturbation)
     params = params.with_overrides({"head_suspension.preload_N": preload})
+    if not stagger:
+        params = params.with_overrides({"catenary.zigzag_amplitude_m": 0.0})
     run = RunConditions(
-        speed_kmh=speed, time_step_s=step, newton_relative_tolerance=tol, time_limit_s=3600.0
+        speed_kmh=speed,
+        time_step_s=step,
+        newton_relative_tolerance=tol,
+        spectral_radius=radius,
+        time_limit_s=3600.0,
     )
     model = build_model(params, run)
     try:
@@ -108,30 +133,41 @@ def _growth(run: dict[str, Any], ref: dict[str, Any], strip: str) -> str:
 
 
 def _reference(runs: list[dict[str, Any]], run: dict[str, Any], mode: str) -> dict[str, Any]:
-    """The finest default-tolerance run of the cell (steps) or its unperturbed run (perturb)."""
-    corner, speed, step, _, _ = run["task"]
+    """The finest default-tolerance run of the cell (steps), its unperturbed run at the same
+    step (perturb) or the 1.25e-4 s run of the same variant (settings)."""
+    corner, speed, step, _, _, radius, stagger = run["task"]
     same = [r for r in runs if r["task"][:2] == (corner, speed)]
     if mode == "steps":
         return min(same, key=lambda r: (r["task"][2], -r["task"][3]))
+    if mode == "settings":
+        return next(
+            r for r in same if r["task"][2] == 1.25e-4 and r["task"][5:] == (radius, stagger)
+        )
     return next(r for r in same if r["task"][2] == step and r["task"][4] == 0.0)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--mode", choices=("steps", "perturb"), default="steps")
+    parser.add_argument("--mode", choices=("steps", "perturb", "settings"), default="steps")
     parser.add_argument("--workers", type=int, default=2, help="worker processes")
     parser.add_argument("--growth", action="store_true", help="force difference per 0.5 s")
     args = parser.parse_args()
     with ProcessPoolExecutor(args.workers) as pool:
         runs = list(pool.map(_run, _tasks(args.mode)))
     print(f"mode {args.mode}; per strip: sigma [N], dsig %, dsig 0-20 Hz %, RMS dF [N], part [s]")
-    print(f"{'cell':<13} {'h s':>9} {'tol':>6} {'dP/P':>6} {'losses f/r':>10}  front | rear")
+    print(
+        f"{'cell':<13} {'h s':>9} {'tol':>6} {'dP/P':>6} {'rho':>4} {'zz':>2} {'losses f/r':>10}"
+        "  front | rear"
+    )
     for run in runs:
-        corner, speed, step, tol, perturbation = run["task"]
+        corner, speed, step, tol, perturbation, radius, stagger = run["task"]
         ref = _reference(runs, run, args.mode)
         cells = " | ".join(_compare(run, ref, s) for s in STRIPS)
         losses = f"{_losses(run, 'front')}/{_losses(run, 'rear')}"
-        label = f"{corner} {speed:3.0f} {step:9.3g} {tol:6.0e} {perturbation:+6.0e}"
+        label = (
+            f"{corner} {speed:3.0f} {step:9.3g} {tol:6.0e} {perturbation:+6.0e} {radius:4.2f}"
+            f" {'on' if stagger else 'no'}"
+        )
         print(f"{label} {losses:>10}  {cells}")
         if args.growth and run is not ref:
             for strip in STRIPS:

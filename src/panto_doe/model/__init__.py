@@ -6,7 +6,7 @@ Public API::
     list_parameter_sets() -> list[str]
     load_table2_ranges(path=...) -> dict[str, FactorRange]
     Parameters.with_overrides({dotted: value}) / .to_dict() / .source(path)
-    RunConditions(speed_kmh, n_spans=12, eval_spans=(5, 7), time_step_s=5e-4, ...)
+    RunConditions(speed_kmh, n_spans=12, eval_spans=(5, 7), time_step_s=2.5e-4, ...)
     simulate(parameters, run) -> SimulationResult(.timeseries, .metrics, .wall_time_s)
     evaluate({"parameter_set", "overrides", "run"}) -> dict[str, float]
     build_model(parameters, run, force_backend=None) -> BuiltModel

@@ -37,7 +37,7 @@ TIME_STEP_RANGE_S = (3.125e-5, 1e-3)
 #: spectral radius (0.9/0.98/1.0) and Newton tolerance (1e-4/1e-6) do not move it
 #: (benchmarks/contact_loss_probe.py). 2.5e-4 s resolves those modes (ωh ≈ 0.07–0.09):
 #: within 0.7 % of a quarter step there. C−K+F−S− 300 km/h is not converged by any step: its
-#: bouncing is chaotic (a 1e-6 preload change grows ~700× a second), so a two-span σ there is
+#: bouncing is chaotic (a 1e-6 preload change grows ~1000× in a second), so a two-span σ is
 #: one sample of a scattered statistic (data/model_assumptions.md).
 DEFAULT_TIME_STEP_S = 2.5e-4
 #: Default Newton relative tolerance: 1e-4 instead of 1e-5 moves σ by −0.11 % at C−K+F−S+

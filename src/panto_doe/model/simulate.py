@@ -2,7 +2,7 @@
 
 Project solver settings (defaults in :mod:`panto_doe.model.run`, steps checked by
 tests/model/test_convergence.py and benchmarks/convergence_defaults.py): generalized-α,
-constant step ``run.time_step_s`` (5e-4 s), Rxyz rotation nodes, Newton relative tolerance
+constant step ``run.time_step_s`` (2.5e-4 s), Rxyz rotation nodes, Newton relative tolerance
 1e-4, sensors sampled every ``run.output_period_s`` (1e-3 s), the fast Exudyn module
 (``sys.exudynFast = True``, :mod:`panto_doe.model.exudyn_loader`), no solution file,
 sensors stored internally. The system is ``SC.Reset()`` after each run (memory leak with
