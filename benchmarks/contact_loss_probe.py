@@ -10,17 +10,18 @@ and 1.25e-4 s at a Newton tolerance of 1e-6. ``--mode perturb``: at fixed small 
 of a cell is then its unperturbed run at the same step. ``--mode settings``: the two cells
 that converge smoothly at 5e-4 and 1.25e-4 s with the generalized-α spectral radius 0.98 and
 1.0 (default 0.9: numerical damping) and without stagger; the reference of a run is the
-1.25e-4 s run of the same variant. Separating (a) step error, (b) Newton
-tolerance and (c) sensitivity of the trajectory itself: (a) converges smoothly in h, (b) moves
-with the tolerance, (c) moves as much under a tiny perturbation at a fixed step.
+1.25e-4 s run of the same variant. Separating (a) step error, (b) Newton tolerance and
+(c) sensitivity of the trajectory itself: (a) converges smoothly in h, (b) moves with the
+tolerance, (c) moves as much under a tiny perturbation at a fixed step.
 
 Per run and strip: σ [N] and its deviation from the reference [%], the same of the 0–20 Hz
-filtered force (EN 50318's band), the RMS force difference over the whole record [N], the first
-time the forces part by more than 5 N, and the contact losses (force 0 after > 0) in the window.
+filtered force (EN 50318's band), the RMS force difference before the reference's first
+contact loss [N] (the step error of the smooth motion), the first time the forces part by
+more than 5 N, and the contact losses (force 0 after > 0) in the window.
 ``--growth`` adds, per perturbed run, the largest force difference in each 0.5 s of the record
 (exponential growth that saturates: chaos; growth that decays again: a transient sensitivity).
 
-Usage: ``python benchmarks/contact_loss_probe.py [--mode steps|perturb] [--workers 2] [--growth]``
+Usage: ``python benchmarks/contact_loss_probe.py [--mode steps|perturb|settings] [--growth]``
 (steps ≈ 160 CPU-s, perturb ≈ 170 CPU-s, settings ≈ 60 CPU-s).
 """
 
@@ -116,13 +117,16 @@ def _losses(run: dict[str, Any], strip: str) -> int:
 
 
 def _compare(run: dict[str, Any], ref: dict[str, Any], strip: str) -> str:
-    """One strip's row cells: σ, deviations (raw and 0–20 Hz), RMS difference, parting."""
+    """One strip's row cells: σ, deviations (raw and 0–20 Hz), RMS difference before the
+    first contact loss of the reference, parting time."""
     diff = run["forces"][strip] - ref["forces"][strip]
     parted = np.nonzero(np.abs(diff) > PARTING_N)[0]
     part = f"{ref['t'][parted[0]]:6.2f}" if parted.size else "     -"
     s, s_ref = _sigma(run, strip), _sigma(ref, strip)
     band = 100 * (_sigma(run, strip, EN50318_BAND_HZ) / _sigma(ref, strip, EN50318_BAND_HZ) - 1)
-    rms = float(np.sqrt(np.mean(diff**2)))
+    lost = np.nonzero(np.min([ref["forces"][s] for s in STRIPS], axis=0) <= 0.0)[0]
+    before = slice(0, lost[0] if lost.size else diff.size)  # before the reference's first loss
+    rms = float(np.sqrt(np.mean(diff[before] ** 2)))
     return f"{s:7.3f} {100 * (s / s_ref - 1):+7.2f} {band:+7.2f} {rms:6.2f} {part}"
 
 
@@ -154,7 +158,10 @@ def main() -> None:
     args = parser.parse_args()
     with ProcessPoolExecutor(args.workers) as pool:
         runs = list(pool.map(_run, _tasks(args.mode)))
-    print(f"mode {args.mode}; per strip: sigma [N], dsig %, dsig 0-20 Hz %, RMS dF [N], part [s]")
+    print(
+        f"mode {args.mode}; per strip: sigma [N], dsig %, dsig 0-20 Hz %, "
+        "RMS dF before the first loss [N], parting > 5 N [s]"
+    )
     print(
         f"{'cell':<13} {'h s':>9} {'tol':>6} {'dP/P':>6} {'rho':>4} {'zz':>2} {'losses f/r':>10}"
         "  front | rear"
