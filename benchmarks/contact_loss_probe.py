@@ -179,6 +179,23 @@ def main() -> None:
         if args.growth and run is not ref:
             for strip in STRIPS:
                 print(f"    max |dF| per 0.5 s, {strip}: {_growth(run, ref, strip)}")
+    _print_spread(runs)
+
+
+def _print_spread(runs: list[dict[str, Any]]) -> None:
+    """Mean and sample spread of σ over the runs of each cell (steps and perturbations alike:
+    where the runs are decorrelated, the spread of the statistic itself)."""
+    print("sigma over the runs of a cell: mean [N], sd [%] (front | rear)")
+    for corner, speed in CELLS:
+        same = [r for r in runs if r["task"][:2] == (corner, speed)]
+        if len(same) < 2:
+            continue
+        cells = []
+        for strip in STRIPS:
+            sigmas = [_sigma(r, strip) for r in same]
+            mean = float(np.mean(sigmas))
+            cells.append(f"{mean:7.2f} {100 * np.std(sigmas, ddof=1) / mean:5.1f}")
+        print(f"{corner} {speed:3.0f} ({len(same)} runs) {' | '.join(cells)}")
 
 
 if __name__ == "__main__":
