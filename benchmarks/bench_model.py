@@ -22,6 +22,8 @@ euler        ``step`` with Euler-parameter rotation nodes instead of Rxyz
 python       ``step`` with Python user functions instead of symbolic ones
 floor        ``step`` with built-in linear connectors (changes the physics: the floor only)
 default      every default of RunConditions (the kept levers together)
+default_5e-4 ``default`` at h = 5e-4 s, the default before the contact-mode analysis
+             (benchmarks/contact_loss_probe.py): the CPU cost of the 2.5e-4 s default
 
 Prints the median CPU time (``time.process_time``) of ``--repeats`` interleaved runs: the
 machine is shared (2 cores), so wall time also counts the wait for a core.
@@ -88,6 +90,7 @@ VARIANTS: dict[str, tuple[dict[str, Any], Tweak]] = {
     "python": ({**STEP, "force_backend": "python"}, _dense),
     "floor": ({**STEP, "force_backend": "linear"}, _dense),
     "default": ({}, None),
+    "default_5e-4": ({"time_step_s": 5e-4}, None),
 }
 
 
