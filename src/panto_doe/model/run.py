@@ -28,17 +28,18 @@ MAX_SPANS = 200
 #: corners of issue 12 at 5e-4 … 3.125e-5 s, the defaults' quarter step 6.25e-5 s among them).
 TIME_STEP_RANGE_S = (3.125e-5, 1e-3)
 #: Default solver step [s] of every run (simulate, studies, discrepancy workflow). At the
-#: Table 2 corners h = 1e-3 s is 6–8 % off (seed Table 3 runs 9 and 11), and 5e-4 s is 1.9–2.8 %
-#: off in σ at C−K−F−S+ 220 km/h and C−K−F−S− 300 km/h (the least-damped corners) against a
-#: quarter of it (benchmarks/convergence_defaults.py). There the error is a smooth step error
-#: of the lightly damped 45–60 Hz strip modes on the penalty contact (√(k_c/m_strip)/2π ≈ 44 Hz),
-#: ~2nd order (RMS force difference 1.19/0.38/0.11 N at 5e-4/2.5e-4/1.25e-4 s against
-#: 3.125e-5 s), present before any contact loss and absent from the 0–20 Hz band (≤ 0.13 %);
-#: spectral radius (0.9/0.98/1.0) and Newton tolerance (1e-4/1e-6) do not move it
+#: Table 2 corners h = 1e-3 s is 6–8 % off (seed Table 3 runs 9 and 11), and 5e-4 s is
+#: 1.9–2.8 % off in σ at C−K−F−S+ 220 km/h and C−K−F−S− 300 km/h (the least-damped corners)
+#: against a quarter of it (benchmarks/convergence_defaults.py). There the error is a smooth
+#: step error of the lightly damped 45–60 Hz strip modes on the penalty contact
+#: (√(k_c/m_strip)/2π ≈ 44 Hz), ~2nd order (rear strip at C−K−F−S+ 220 km/h: RMS force
+#: difference 1.23/0.39/0.17 N at 5e-4/2.5e-4/1.25e-4 s against 3.125e-5 s), present before
+#: any contact loss and absent from the 0–20 Hz band (≤ 0.13 %); spectral radius
+#: (0.9/0.98/1.0) and Newton tolerance (1e-4/1e-6) do not move it
 #: (benchmarks/contact_loss_probe.py). 2.5e-4 s resolves those modes (ωh ≈ 0.07–0.09):
-#: within 0.7 % of a quarter step there. C−K+F−S− 300 km/h is not converged by any step: its
-#: bouncing is chaotic (a 1e-6 preload change grows ~1000× in a second), so a two-span σ is
-#: one sample of a scattered statistic (data/model_assumptions.md).
+#: within 0.7 % of a quarter step there. C−K+F−S− 300 km/h is not converged by any step:
+#: its bouncing is chaotic (a 1e-6 preload change grows ~1000× in a second), so a two-span σ
+#: there is one sample of a scattered statistic (data/model_assumptions.md).
 DEFAULT_TIME_STEP_S = 2.5e-4
 #: Default Newton relative tolerance: 1e-4 instead of 1e-5 moves σ by −0.11 % at C−K+F−S+
 #: 220 km/h and F_m and σ by ≤ 0.01 % at Table 1 (data/model_assumptions.md;
