@@ -10,8 +10,7 @@ statsmodels and matplotlib.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from panto_doe.lazy import lazy_exports
 
 _EXPORTS = {
     "panto_doe.doe.analysis": (
@@ -41,21 +40,4 @@ _EXPORTS = {
     "panto_doe.doe.diagnostics": ("column_correlations", "d_efficiency", "min_distance", "vif"),
     "panto_doe.doe.factors": ("Factor",),
 }
-_MODULE_OF = {name: module for module, names in _EXPORTS.items() for name in names}
-
-__all__ = sorted(_MODULE_OF)
-
-
-def __getattr__(name: str) -> Any:
-    """Import an exported name on first use."""
-    try:
-        module = _MODULE_OF[name]
-    except KeyError:
-        raise AttributeError(f"module 'panto_doe.doe' has no attribute {name!r}") from None
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -6,16 +6,8 @@ The names below are imported on first use (PEP 562): the study's analysis stage 
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from panto_doe.lazy import lazy_exports
 
-__all__ = ["build_report", "key_line", "key_results"]
-
-
-def __getattr__(name: str) -> Any:
-    """Import an exported name of :mod:`panto_doe.report.html` on first use."""
-    if name not in __all__:
-        raise AttributeError(f"module 'panto_doe.report' has no attribute {name!r}")
-    value = getattr(importlib.import_module("panto_doe.report.html"), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__, {"panto_doe.report.html": ("build_report", "key_line", "key_results")}
+)

@@ -11,33 +11,13 @@ what it needs: ``panto-doe simulate`` does not import the study-file schema or t
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from panto_doe.lazy import lazy_exports
 
-#: Public name → the submodule defining it.
-_SOURCES = {
-    "LoadedStudy": "loading",
-    "load_study": "loading",
-    "parse_study": "loading",
-    "RunSummary": "pipeline",
-    "design": "pipeline",
-    "report": "pipeline",
-    "run": "pipeline",
-    "validate": "pipeline",
-    "analyze": "tools",
-    "parse_assignments": "tools",
-    "simulate": "tools",
-}
-
-__all__ = sorted(_SOURCES)
-
-
-def __getattr__(name: str) -> Any:
-    """Import the submodule that defines ``name`` and return it from there."""
-    if name not in _SOURCES:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    return getattr(importlib.import_module(f"{__name__}.{_SOURCES[name]}"), name)
-
-
-def __dir__() -> list[str]:
-    return sorted([*globals(), *_SOURCES])
+__getattr__, __dir__, __all__ = lazy_exports(
+    __name__,
+    {
+        "panto_doe.study.loading": ("LoadedStudy", "load_study", "parse_study"),
+        "panto_doe.study.pipeline": ("RunSummary", "design", "report", "run", "validate"),
+        "panto_doe.study.tools": ("analyze", "parse_assignments", "simulate"),
+    },
+)
