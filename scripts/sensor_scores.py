@@ -99,6 +99,14 @@ def generate(out: Path, n_seeds: int) -> None:
     pd.DataFrame(rows).to_csv(out / "manifest.csv", index=False)
 
 
+def _fitted(chosen) -> str:
+    """The best candidate's fitted effect parameters, ``name=value`` (6 digits), or ""."""
+    if chosen is None:
+        return ""
+    own = [p.name for e in chosen.effects for p in e.params]
+    return ";".join(f"{n}={chosen.result.values[n]:.6g}" for n in own)
+
+
 def analyse_one(path: Path) -> dict:
     """Verdict of one record (CPU time included)."""
     from panto_doe.discrepancy import load_experiment
@@ -115,6 +123,7 @@ def analyse_one(path: Path) -> dict:
         "category": chosen.category if chosen is not None else "",
         "closure": outcome.systematic_closure,
         "drift": ";".join(getattr(chosen, "drift", {}) or {}) if chosen is not None else "",
+        "values": _fitted(chosen),
         "notes": " | ".join(outcome.notes),
         "cpu_s": time.process_time() - start,
     }

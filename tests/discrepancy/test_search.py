@@ -157,3 +157,44 @@ def test_below_resolution_gap_absorbed_by_two_effects_is_nothing_missing():
     outcome = _below_resolution_outcome(G_AMPLITUDE * g_like)
     assert outcome.verdict == "nothing_missing"
     assert "nearly as well" in outcome.notes[0]
+
+
+def _unpaid_outcome(residual: np.ndarray):
+    """Base model y₀ = sin(2π·5 t); the record is y₀ + ``residual`` + white noise, which the
+    only effect (a 3.1 Hz cosine, orthogonal to it) cannot absorb: no candidate pays."""
+    rng = np.random.default_rng(9)
+    base = np.sin(2 * np.pi * 5.0 * T_S)
+    problem = Problem(
+        kind="toy",
+        base={"b": 0.0},
+        t=T_S,
+        y=base + residual + rng.normal(0.0, 0.005, T_S.size),
+        channel=np.zeros(T_S.size, int),
+        predict=lambda v: base + v["b"] * F2,
+        bias_fraction=0.0,
+        drift_fraction=0.0,
+    )
+    return search(problem, (B,), lambda eff: [{"b": 0.1}], ())
+
+
+def test_residual_far_above_the_noise_at_the_dominant_frequency_is_not_nothing_missing():
+    """A motion at 5.2 Hz against a 5 Hz model (a stiffness drifting during the record
+    leaves such a beat): 7 × the noise, structured at f0 — unexplained, with the reason."""
+    outcome = _unpaid_outcome(0.05 * np.sin(2 * np.pi * 5.2 * T_S))
+    assert outcome.verdict == "unexplained"
+    assert "not nothing_missing" in outcome.notes[0]
+    assert "dominant frequency" in outcome.notes[0]
+
+
+def test_coloured_noise_far_above_its_estimate_stays_nothing_missing():
+    """AR(1) noise (ρ = 0.9, the negative controls' colour): the fourth-difference estimate
+    sees a fraction of its variance, so its 'systematic' part is several σ̂, but it is
+    smooth across the octave around f0 — no structure, nothing missing."""
+    rng = np.random.default_rng(10)
+    white = rng.normal(0.0, 0.02, T_S.size)
+    coloured = np.empty_like(white)
+    coloured[0] = white[0]
+    for i in range(1, white.size):
+        coloured[i] = 0.9 * coloured[i - 1] + np.sqrt(1 - 0.9**2) * white[i]
+    outcome = _unpaid_outcome(coloured)
+    assert outcome.verdict == "nothing_missing"

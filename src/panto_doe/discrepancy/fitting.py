@@ -43,6 +43,9 @@ class Problem:
     window of the measured record, ``record_range`` (each channel's range) and
     ``record_time`` (rows: mean time, duration) describe the whole record: the sensor's
     declared accuracy refers to its range, and its drift to its time axis (default: ``y``).
+    ``coarse`` is the same problem with a cheaper, less accurate ``predict`` (a coarser
+    integration step): :func:`fit` ranks its starts and descends on it, then finishes the
+    descent on this problem, so every reported fit is of the accurate prediction.
     """
 
     kind: str
@@ -57,6 +60,7 @@ class Problem:
     sigma: np.ndarray | None = None
     record_range: np.ndarray | None = None
     record_time: np.ndarray | None = None
+    coarse: Problem | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -228,6 +232,10 @@ def fit(
     (the simulation is tabulated, smaller steps would differentiate interpolation noise).
     ``tol`` is the relative cost and step tolerance of the descent (scipy's ``ftol`` and
     ``xtol``; its default is scipy's).
+
+    With a ``problem.coarse`` the starts are ranked and the descents run on the coarse
+    prediction, and each descent is finished on the accurate one by chord steps
+    (:func:`_finish`); the result is evaluated on the accurate prediction.
     """
     mask = np.ones(problem.y.size, bool) if mask is None else mask
     if not specs:
@@ -236,22 +244,16 @@ def fit(
     lo = np.array([s.lower for s in specs]) / scale
     hi = np.array([s.upper for s in specs]) / scale
     names = [s.name for s in specs]
-    sig_of = problem.sigma[np.searchsorted(np.unique(problem.channel), problem.channel)]
+    fun = _objective(problem, names, scale, mask)
+    rough = fun if problem.coarse is None else _objective(problem.coarse, names, scale, mask)
 
-    def fun(u):
-        vals = dict(zip(names, u * scale, strict=True))
-        out = _residual_vector(problem, vals, mask)
-        if out is None:
-            return np.full(int(mask.sum()), 1e6)
-        return out[0][mask] / sig_of[mask]
-
-    def solve(u0, budget):
+    def solve(f, u0):
         return least_squares(
-            fun,
+            f,
             u0,
             bounds=(lo, hi),
             diff_step=1e-3,
-            max_nfev=budget,
+            max_nfev=max_nfev,
             x_scale=1.0,
             method="trf",
             ftol=tol,
@@ -265,10 +267,64 @@ def fit(
     # multi-start: one evaluation per start, descend from the best one (the best two for
     # effects with several parameters, whose non-smooth costs have local minima)
     n_descents = 2 if len(names) >= 2 and len(u_starts) > 2 else 1
-    u_starts = sorted(u_starts, key=lambda u: float(np.sum(fun(u) ** 2)))[:n_descents]
-    best = min((solve(u, max_nfev) for u in u_starts), key=lambda sol: sol.cost)
-    values = dict(zip(names, (best.x * scale).tolist(), strict=True))
+    u_starts = sorted(u_starts, key=lambda u: float(np.sum(rough(u) ** 2)))[:n_descents]
+    if problem.coarse is None:
+        best = min((solve(fun, u) for u in u_starts), key=lambda sol: sol.cost).x
+    else:  # descend on the cheap prediction, finish on this one
+        finished = [_finish(fun, solve(rough, u), lo, hi) for u in u_starts]
+        best = min(finished, key=lambda xc: xc[1])[0]
+    values = dict(zip(names, (best * scale).tolist(), strict=True))
     return evaluate(problem, values, len(specs), mask)
+
+
+#: Chord steps of :func:`_finish` stop when the cost falls by less than this (cost = ½ χ²
+#: in units of σ̂²: a ΔBIC changes by at most 2 × this, far inside the naming margin of 10).
+FINISH_COST_TOL = 0.01
+MAX_FINISH_STEPS = 10
+#: Step lengths a chord step tries, longest first (backtracking).
+FINISH_STEP_LENGTHS = (1.0, 0.5, 0.25)
+
+
+def _finish(fun, rough, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, float]:
+    """Gauss–Newton chord steps on ``fun`` from the coarse solution ``rough``, reusing its
+    Jacobian (the coarse and accurate predictions differ by a small numerical error, so their
+    Jacobians nearly agree), each backtracked over :data:`FINISH_STEP_LENGTHS`; ``(x, cost)``.
+
+    It stops when no step length lowers the cost or the cost falls by less than
+    :data:`FINISH_COST_TOL`: the point is then stationary for the accurate prediction to
+    within what changes a verdict.
+    """
+    x = np.clip(rough.x, lo, hi)
+    r = fun(x)
+    cost = 0.5 * float(r @ r)
+    for _ in range(MAX_FINISH_STEPS):
+        step = np.linalg.lstsq(rough.jac, -r, rcond=None)[0]
+        for length in FINISH_STEP_LENGTHS:
+            x_new = np.clip(x + length * step, lo, hi)
+            r_new = fun(x_new)
+            cost_new = 0.5 * float(r_new @ r_new)
+            if cost_new < cost:
+                break
+        else:
+            return x, cost
+        x, r, cost, gain = x_new, r_new, cost_new, cost - cost_new
+        if gain < FINISH_COST_TOL:
+            break
+    return x, cost
+
+
+def _objective(problem: Problem, names: list[str], scale: np.ndarray, mask: np.ndarray):
+    """Residuals in units of σ̂ on ``mask`` as a function of the scaled parameters ``u``."""
+    sig_of = problem.sigma[np.searchsorted(np.unique(problem.channel), problem.channel)]
+
+    def fun(u: np.ndarray) -> np.ndarray:
+        vals = dict(zip(names, u * scale, strict=True))
+        out = _residual_vector(problem, vals, mask)
+        if out is None:
+            return np.full(int(mask.sum()), 1e6)
+        return out[0][mask] / sig_of[mask]
+
+    return fun
 
 
 def delta_bic(candidate: FitResult, null: FitResult) -> float:

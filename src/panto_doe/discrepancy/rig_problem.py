@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 from scipy.signal import savgol_coeffs, savgol_filter
 
@@ -139,6 +141,12 @@ def fit_step_s(sigma: float, signal_range: float) -> float:
 CONTACT_STEP_S = 2.5e-5
 
 
+#: Step of the cheap prediction a fit descends on before it finishes at the record's own
+#: step (:attr:`panto_doe.discrepancy.fitting.Problem.coarse`): the fast rig's default step,
+#: whose RMS error :data:`FAST_RIG_RMS_ERROR` a test states.
+COARSE_STEP_S = rig_fast.STEP_S
+
+
 def touches_top_stop(y: np.ndarray, sigma: float) -> bool:
     """True when a free decay comes within the noise (5 σ̂) of the top stop at z = 0."""
     return bool(np.min(y) < 5.0 * sigma)
@@ -193,10 +201,13 @@ def rig_problem(exp: Experiment) -> Problem:
 
     fields = set(susp.to_dict())
 
-    def predict(values: dict[str, float]) -> np.ndarray:
-        own = {k: v for k, v in values.items() if k in fields}
-        terms = tuple(force_terms(values))  # effects' own terms, e.g. Stribeck
-        return predict_rig(exp.kind, susp.with_values(own), rig, t, motion, step, terms)
+    def predict_at(step_s: float):
+        def predict(values: dict[str, float]) -> np.ndarray:
+            own = {k: v for k, v in values.items() if k in fields}
+            terms = tuple(force_terms(values))  # effects' own terms, e.g. Stribeck
+            return predict_rig(exp.kind, susp.with_values(own), rig, t, motion, step_s, terms)
+
+        return predict
 
     sigma = None
     if exp.kind == "force_displacement":  # force noise plus the propagated input noise
@@ -207,17 +218,20 @@ def rig_problem(exp: Experiment) -> Problem:
                 )
             ]
         )
-    return Problem(
+    problem = Problem(
         kind=exp.kind,
         base=susp.to_dict(),
         t=t,
         y=y,
         channel=np.zeros(y.size, int),
-        predict=predict,
+        predict=predict_at(step),
         bias_fraction=exp.sensor.bias_fraction,
         drift_fraction=exp.sensor.drift_fraction,
         sigma=sigma,
     )
+    if step < COARSE_STEP_S:
+        problem.coarse = dataclasses.replace(problem, predict=predict_at(COARSE_STEP_S))
+    return problem
 
 
 def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:

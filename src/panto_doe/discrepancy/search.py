@@ -33,6 +33,15 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    candidate of other effects by ΔBIC ≤ −10: its ΔBIC then rests on differences the noise
    estimate cannot tell from noise, and only a signature specific to one effect says which
    (:func:`_unresolved_gap_objection`).
+6. Never "nothing missing" for a residual far above the noise: when no candidate pays (or
+   the best fails the held-back check) but the base model's systematic residual is above
+   the resolution of the noise estimate and not white at the record's dominant frequency,
+   the verdict is ``unexplained`` with that reason (:func:`_structured_gap`). ΔBIC counts
+   effective samples, and a residual with strong structure has few of them, so a large
+   misfit that no library effect removes can fail to pay although something is missing
+   (a stiffness drifting during a free decay: 13–29 × the noise). Coloured noise, which the
+   fourth-difference estimate under-reads, is smooth across the octave around f0 and keeps
+   ``nothing_missing``.
 
 References
 ----------
@@ -407,8 +416,43 @@ def search(
     return outcome
 
 
+def _structured_gap(problem: Problem, null: FitResult) -> str:
+    """Why the base model's residual is no "nothing missing", or "": its systematic part is
+    above the resolution of the noise estimate and it is not white at the record's dominant
+    frequency (:func:`structure_at_dominant_frequency`, first channel) — a deterministic
+    misfit of the motion itself, which coloured sensor noise, smooth across the octave
+    around f0, does not have."""
+    noise = _noise(problem)
+    before = systematic(problem, null)
+    floor = noise_resolution(problem.y.size) * noise
+    first = problem.channel == problem.channel[0]
+    if before <= floor or null.residual.size != problem.y.size:
+        return ""
+    why = structure_at_dominant_frequency(problem.t[first], null.residual[first], problem.y[first])
+    if not why:
+        return ""
+    return (
+        f"not nothing_missing: the base model's residual has a systematic part of "
+        f"{before / noise:.1f} × the white-noise level (resolution {floor / noise:.2f} ×) and "
+        f"{why}"
+    )
+
+
 def _nothing_missing(problem: Problem, null: FitResult, candidates, notes=None) -> SearchOutcome:
+    """``nothing_missing`` — or ``unexplained`` with the reason and the best candidate
+    reported, not named, when the base model's residual is far above the noise and
+    structured (:func:`_structured_gap`): no candidate paid, yet something is missing."""
     notes = list(notes or [])
+    why = _structured_gap(problem, null)
+    if why:
+        ranked = sorted(
+            (c for c in candidates if np.isfinite(c.delta_bic)), key=lambda c: c.delta_bic
+        )
+        best = ranked[0] if ranked else None
+        closed = _closure(problem, null, best.result) if best else None
+        return SearchOutcome(
+            "unexplained", null, candidates, best, nrmse(problem, null), closed, [why, *notes]
+        )
     sys_before = systematic(problem, null)
     if not notes and sys_before > _noise(problem):
         notes.append(
