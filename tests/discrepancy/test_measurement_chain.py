@@ -9,6 +9,7 @@ import yaml
 
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.effects import LIBRARY, category
+from panto_doe.discrepancy.fitting import evaluate
 from panto_doe.discrepancy.measurement import (
     DELAY,
     GAIN,
@@ -22,6 +23,9 @@ from panto_doe.discrepancy.plausibility import (
     structure_at_dominant_frequency,
 )
 from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, experiment_blocks, record
+from panto_doe.discrepancy.rig_problem import rig_problem
+from panto_doe.discrepancy.search import _structured_gap, noise_resolution, systematic
+from panto_doe.discrepancy.synthetic import Scenario, write_experiment
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.errors import InputError
 
@@ -150,3 +154,20 @@ def test_a_peak_the_candidate_has_mostly_closed_is_no_objection():
     assert structure_at_dominant_frequency(t, small, measured, base, max_left=0.2) == ""
     why = structure_at_dominant_frequency(t, large, measured, base, max_left=0.2)
     assert "of the base model's residual" in why
+
+
+def test_a_stiffness_drifting_during_the_record_leaves_a_structured_gap(tmp_path):
+    """Issue 13's rule on the independent generator: K drifting by 10 % over a free decay
+    leaves the base model a residual far above the noise at the dominant frequency, which
+    search._structured_gap refuses to call nothing missing; the Exudyn rig's coloured-noise
+    control (AR(1), ρ = 0.9: several σ̂ above the fourth-difference estimate) does not."""
+    t, y = record(TrueRig(stiffness_drift_per_record=0.1), Sensor(), np.random.default_rng(2))
+    problem = rig_problem(load_experiment(_experiment(tmp_path, y, t)))
+    assert "not nothing_missing" in _structured_gap(problem, evaluate(problem, {}, 0))
+    control = write_experiment(
+        Scenario("free_decay", coloured_noise=True, seed=1950), tmp_path, tmp_path, "c"
+    )
+    problem = rig_problem(load_experiment(control))
+    null = evaluate(problem, {}, 0)
+    assert systematic(problem, null) > noise_resolution(problem.y.size) * problem.sigma[0]
+    assert _structured_gap(problem, null) == ""
