@@ -426,7 +426,7 @@ def _structured_gap(problem: Problem, null: FitResult) -> str:
     before = systematic(problem, null)
     floor = noise_resolution(problem.y.size) * noise
     first = problem.channel == problem.channel[0]
-    if before <= floor or null.residual.size != problem.y.size:
+    if before <= floor:
         return ""
     why = structure_at_dominant_frequency(problem.t[first], null.residual[first], problem.y[first])
     if not why:
