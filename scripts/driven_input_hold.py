@@ -1,11 +1,12 @@
-"""How much of output_error's misfit on a coarse record is the input held linear between samples.
+"""How much of output_error's misfit on a coarse record is the force between samples.
 
 The generator's force is a smooth multisine; the workflow's integrator
-(:func:`panto_doe.discrepancy.driven.simulate`) sees it only at the samples and takes it
-linear in between. With the true parameters of the score table's base system (m 2 kg,
-K 2000 N/m, C 20 Ns/m; control seed 6000 of scripts/driven_scores.py), this prints the RMS of
-model minus exact response over the position noise of the score table (0.05 % of the range),
-once with the sampled force held linear and once with the exact force at every sub-step.
+(:func:`panto_doe.discrepancy.driven.simulate`) sees it only at the samples and reconstructs
+it in between (:mod:`panto_doe.discrepancy.resample`). With the true parameters of the score
+table's base system (m 2 kg, K 2000 N/m, C 20 Ns/m; control seed 6000 of
+scripts/driven_scores.py), this prints the RMS of model minus exact response over the
+position noise of the score table (0.05 % of the range), with the sampled force held linear,
+reconstructed band-limited, and with the exact force at every sub-step.
 
     python scripts/driven_input_hold.py
 """
@@ -14,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from panto_doe.discrepancy.driven import simulate
+from panto_doe.discrepancy.driven import simulate, simulate_substeps
 from panto_doe.discrepancy.driven_generator import TrueSystem, multisine, simulate_exact
 
 SYSTEM = {
@@ -30,26 +31,31 @@ SYSTEM = {
 }
 SUBSTEPS = 16  # ω h = 31.6 rad/s · 1.25 ms = 0.04 at 50 Hz: integration error negligible
 POSITION_NOISE = 0.0005  # of the range, as scripts/driven_scores.py
+HOLDS = ("linear", "bandlimited", "exact")
 
 
-def misfit(fs_hz: float) -> tuple[float, float]:
-    """(linear-held, exact) input: RMS(model − exact response) / position noise."""
+def misfit(fs_hz: float) -> dict[str, float]:
+    """RMS(model − exact response) / position noise, per way of giving the force."""
     u = multisine(np.random.default_rng(6000), 0.5, 15.0, 50.0)
     t = np.arange(round(20.0 * fs_hz)) / fs_hz
     x, _ = simulate_exact(TrueSystem(2.0, 2000.0, 20.0), u, t)
     span, dt = (float(x.min()), float(x.max())), 1.0 / fs_hz
-    held = simulate(SYSTEM, u(t), dt, x[0], 0.0, SUBSTEPS, span, 1.0, 1e-3, 2e-4)
     fine_t = np.arange((t.size - 1) * SUBSTEPS + 1) * dt / SUBSTEPS
-    exact = simulate(SYSTEM, u(fine_t), dt / SUBSTEPS, x[0], 0.0, 1, span, 1.0, 1e-3, 2e-4)
     noise = POSITION_NOISE * np.ptp(x)
-    rms = [np.sqrt(np.mean((y - x) ** 2)) / noise for y in (held, exact[::SUBSTEPS])]
-    return float(rms[0]), float(rms[1])
+    out = {}
+    for hold in HOLDS:
+        if hold == "exact":
+            y = simulate_substeps(SYSTEM, u(fine_t), dt, x[0], 0.0, SUBSTEPS, span, 1e-3, 2e-4)
+        else:
+            y = simulate(SYSTEM, u(t), dt, x[0], 0.0, SUBSTEPS, span, 1.0, 1e-3, 2e-4, hold)
+        out[hold] = float(np.sqrt(np.mean((y - x) ** 2)) / noise)
+    return out
 
 
 if __name__ == "__main__":
     for fs in (500.0, 50.0):
-        held, exact = misfit(fs)
+        rms = misfit(fs)
         print(
-            f"{fs:g} Hz: model - exact response = {held:.2f} x noise (input linear between "
-            f"samples), {exact:.2f} x noise (exact input)"
+            f"{fs:g} Hz: model - exact response = "
+            + ", ".join(f"{rms[h]:.2f} x noise ({h} input)" for h in HOLDS)
         )

@@ -22,6 +22,7 @@ Experiment file (names fixed so that other tools can write it)::
     tolerance: {viscous_damping_Ns_per_m: 0.1}  # optional: accuracy of base values (fraction)
     validate: ../measurements/other.csv     # optional; or {data: ..., rows: [a, b]}
     substeps: 8                     # optional, output_error: integration steps per sample
+    input_interpolation: bandlimited  # optional, output_error: the force between samples
 
 Units: force columns in N, kN, V or mV; position in m, mm, um, V or mV (converted to the
 first of each family). When a column is not in N or m (an electronic analogue in volts),
@@ -44,8 +45,17 @@ model's friction force is the value in [−F, F] nearest the measured force. Rob
 there is no restoring spring (a drive); it needs several samples per period of the motion
 (the report says when the record is too coarse, :func:`samples_per_period`).
 
-``output_error``: the position the model computes when driven by the measured force
-(linear between samples), against the measured position, from the measured initial state.
+``output_error``: the position the model computes when driven by the measured force,
+against the measured position, from the measured initial state. The force between samples
+(:mod:`panto_doe.discrepancy.resample`): ``input_interpolation`` as declared, else
+band-limited (Whittaker–Shannon, a windowed sinc) when the record is coarse — fewer than
+:data:`MIN_SAMPLES_PER_PERIOD` samples per period of the force's 99 % bandwidth, where a
+linear hold's gain error at the band edge exceeds 0.8 % (at 3 samples a period it is 26 %
+and leaves several times the position noise at the true parameters,
+``scripts/driven_input_hold.py``) — and linear otherwise (no assumption about the
+acquisition, no ringing next to steps). The band-limited one assumes the record's force
+was band-limited below the Nyquist frequency (an anti-aliased acquisition); a drive switched
+by a digital controller and recorded without anti-aliasing is not, and wants ``linear``.
 Störmer–Verlet, the damping C ẋ by the trapezoidal rule (second order); with friction
 or quadratic damping both velocity half-steps linearly implicit in the dissipative force
 (first order), ``substeps`` steps per sample
@@ -67,7 +77,7 @@ import pandas as pd
 import yaml
 from scipy.ndimage import gaussian_filter1d
 
-from panto_doe.discrepancy import measurement
+from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
 from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field
@@ -128,6 +138,7 @@ _TOP_KEYS = (
     "sensor",
     "validate",
     "substeps",
+    "input_interpolation",
     "tolerance",
 )
 #: Gaussian kernels are truncated at this many widths (beyond: e^−32 of the peak; at 4 the
@@ -151,7 +162,8 @@ V_REG_SHARE = 1e-3
 OMEGA_STEP = 0.05
 #: Base-model force over measured force (RMS) beyond which the record's scale is implausible.
 SCALE_RATIO = 30.0
-#: Inverse dynamics is flagged as biased below this many samples per period of the motion.
+#: A record is coarse below this many samples per period (99 % bandwidth): inverse dynamics
+#: is flagged as biased (of the motion), output_error reconstructs the force band-limited.
 MIN_SAMPLES_PER_PERIOD = 20.0
 
 
@@ -169,6 +181,7 @@ class DrivenExperiment:
     units: dict[str, str]
     validation: Run | None = None
     substeps: int | None = None
+    input_interpolation: str | None = None
     rows: tuple[int, int] | None = None
     validation_rows: tuple[int, int] | None = None
     method_given: bool = False
@@ -345,6 +358,15 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
         isinstance(substeps, bool) or not isinstance(substeps, int) or not 1 <= substeps <= 1000
     ):
         raise _err(path, "substeps", substeps, "not a step count", "an integer 1–1000")
+    interpolation = raw.get("input_interpolation")
+    if interpolation is not None and interpolation not in resample.INTERPOLATIONS:
+        raise _err(
+            path,
+            "input_interpolation",
+            interpolation,
+            "unknown interpolation",
+            ", ".join(resample.INTERPOLATIONS),
+        )
     rows = _rows(path, "rows", raw.get("rows"))
     table = read_record(path, "data", raw.get("data"), columns, units, rows)
     validation, vrows = None, None
@@ -371,6 +393,7 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
         units=units,
         validation=validation,
         substeps=substeps,
+        input_interpolation=interpolation,
         rows=rows,
         validation_rows=vrows if validation is not None else None,
         method_given="method" in raw,
@@ -598,10 +621,10 @@ def _half_step(v, rhs, half_h, mass, damping, quadratic, friction, v_reg, first)
 
 @numba.njit(cache=True)
 def _integrate_driven(
-    x_init, v_init, mass, h, n_sub, force, x0, dx, etab, damping, quadratic, friction, v_reg
+    x_init, v_init, mass, h, n_sub, drive, x0, dx, etab, damping, quadratic, friction, v_reg
 ):
-    """m ẍ = u(t) − F_e(x) − F_d(ẋ), u linear between samples; x at every sample."""
-    n = force.shape[0]
+    """m ẍ = u(t) − F_e(x) − F_d(ẋ), u given at every sub-step; x at every sample."""
+    n = (drive.shape[0] - 1) // n_sub + 1
     out = np.empty(n)
     x = x_init
     v = v_init
@@ -610,8 +633,8 @@ def _integrate_driven(
     fel, _ = _lookup_uniform(x0, dx, etab, x)
     for k in range(n - 1):
         for j in range(n_sub):
-            ua = force[k] + (force[k + 1] - force[k]) * j / n_sub
-            ub = force[k] + (force[k + 1] - force[k]) * (j + 1) / n_sub
+            ua = drive[k * n_sub + j]
+            ub = drive[k * n_sub + j + 1]
             v = _half_step(v, ua - fel, half_h, mass, damping, quadratic, friction, v_reg, True)
             x = x + h * v
             fel, _ = _lookup_uniform(x0, dx, etab, x)
@@ -634,12 +657,31 @@ def simulate(
     v_max: float,
     v_reg: float,
     smoothing: float,
+    interpolation: str = "linear",
 ) -> np.ndarray:
-    """Position driven by ``force`` from (x_init, v_init): the elastic part of the project's
-    law tabulated on a uniform x grid three record ranges wide, the dissipative part
-    (friction regularised F tanh(ẋ/v_reg)) in the compiled integrator. ``v_max`` is kept
-    for the signature of earlier callers (unused)."""
+    """Position driven by the sampled ``force`` from (x_init, v_init), the force between
+    samples reconstructed by ``interpolation`` (:func:`panto_doe.discrepancy.resample.
+    upsample`). ``v_max`` is kept for the signature of earlier callers (unused)."""
     del v_max
+    drive = resample.upsample(force, substeps, interpolation)
+    return simulate_substeps(values, drive, dt, x_init, v_init, substeps, x_span, v_reg, smoothing)
+
+
+def simulate_substeps(
+    values: dict[str, float],
+    drive: np.ndarray,
+    dt: float,
+    x_init: float,
+    v_init: float,
+    substeps: int,
+    x_span: tuple[float, float],
+    v_reg: float,
+    smoothing: float,
+) -> np.ndarray:
+    """Position at every sample driven by ``drive``, the force at every sub-step
+    (``(n − 1) · substeps + 1`` values): the elastic part of the project's law tabulated on
+    a uniform x grid three record ranges wide, the dissipative part (friction regularised
+    F tanh(ẋ/v_reg)) in the compiled integrator."""
     lo, hi = x_span
     width = max(hi - lo, 1e-12)
     xg = np.linspace(lo - width, hi + width, N_ELASTIC)
@@ -652,7 +694,7 @@ def simulate(
         float(values["mass_kg"]),
         dt / substeps,
         int(substeps),
-        np.ascontiguousarray(force, dtype=float),
+        np.ascontiguousarray(drive, dtype=float),
         xg[0],
         xg[1] - xg[0],
         etab,
@@ -753,6 +795,8 @@ class DrivenSetup:
     method: str
     window: float
     substeps: int
+    interpolation: str
+    interpolation_reason: str
     scales: dict[str, float]
     smoothing: float
     v_reg: float
@@ -798,6 +842,24 @@ def _substeps(exp: DrivenExperiment, scales, dt: float) -> int:
     return int(np.clip(np.ceil(omega * dt / OMEGA_STEP), 1, 1000))
 
 
+def input_interpolation(exp: DrivenExperiment, u: np.ndarray, dt: float) -> tuple[str, str]:
+    """How output_error reconstructs the force between samples, and why (the rule of the
+    module docstring: band-limited on a coarse record, linear otherwise, unless declared)."""
+    if exp.input_interpolation:
+        return exp.input_interpolation, "declared in the experiment file"
+    spp = samples_per_period(u, dt)
+    if spp < MIN_SAMPLES_PER_PERIOD:
+        return "bandlimited", (
+            f"the force has {spp:.1f} samples per period at its 99 % bandwidth "
+            f"(< {MIN_SAMPLES_PER_PERIOD:g}): reconstructed band-limited (windowed sinc), "
+            "assuming an anti-aliased acquisition"
+        )
+    return "linear", (
+        f"the force has {spp:.1f} samples per period at its 99 % bandwidth "
+        f"(>= {MIN_SAMPLES_PER_PERIOD:g}): linear between samples"
+    )
+
+
 def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     """Fitting problem of a driven record by the experiment's method."""
     t, u, x, dt = _record_arrays(exp.runs[0].table)
@@ -824,6 +886,7 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
         exp.method,
         inv.width,
         1,
+        *input_interpolation(exp, u, dt),
         scales,
         inv.smoothing,
         v_reg=V_REG_SHARE * scales["velocity"],
@@ -849,20 +912,14 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     tau = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     span = (scales["x_min"], scales["x_max"])
     x_init, v_init = inv.Lx[0], inv.Lv[0]
+    # the reconstruction is linear and keeps constants: bias and drift subtracted after it
+    u_fine = resample.upsample(u, setup.substeps, setup.interpolation)
+    tau_fine = resample.upsample(tau, setup.substeps, "linear")
 
     def predict(values: dict[str, float]) -> np.ndarray:
-        drive = u - values["force_bias_N"] - values["force_drift_N"] * tau
-        return simulate(
-            values,
-            drive,
-            dt,
-            x_init,
-            v_init,
-            setup.substeps,
-            span,
-            scales["velocity"],
-            setup.v_reg,
-            inv.smoothing,
+        drive = u_fine - values["force_bias_N"] - values["force_drift_N"] * tau_fine
+        return simulate_substeps(
+            values, drive, dt, x_init, v_init, setup.substeps, span, setup.v_reg, inv.smoothing
         )
 
     problem = Problem(
@@ -974,6 +1031,7 @@ def predict_record(exp: DrivenExperiment, setup: DrivenSetup, table: pd.DataFram
         max(float(np.ptp(inv.Lv)), 1e-12),
         setup.v_reg,
         setup.smoothing,
+        setup.interpolation,
     )
     return t, x, measurement.apply_chain(chain, t, pred, np.zeros(t.size, int))
 
@@ -1071,6 +1129,7 @@ def driven_case(exp: DrivenExperiment):
         "method": setup.method,
         "filter_width_samples": setup.window,
         "substeps": setup.substeps,
+        "input_interpolation": setup.interpolation if setup.method == "output_error" else None,
         "samples_per_period": samples_per_period(
             exp.runs[0].table["position_m"].to_numpy(), float(np.median(np.diff(problem.t)))
         ),
@@ -1141,6 +1200,11 @@ class DrivenHooks:
                 "measured force filtered by the same L"
             ),
             "substeps": setup.substeps if setup.method == "output_error" else None,
+            "input_interpolation": (
+                {"method": setup.interpolation, "reason": setup.interpolation_reason}
+                if setup.method == "output_error"
+                else None
+            ),
             "parameter_units": parameter_units(exp),
             "base_refit": {k: v for k, v in base_values.items() if k in exp.refit},
         }

@@ -238,6 +238,9 @@ def write_report(summary: dict, out_dir: Path) -> Path:
     if "method" in summary:
         facts += [("method", f"{summary['method']} ({summary['method_reason']})")]
         facts += [("differentiator", summary["differentiator"])]
+    if summary.get("input_interpolation"):
+        hold = summary["input_interpolation"]
+        facts.append(("force between samples", f"{hold['method']} ({hold['reason']})"))
     if summary.get("validation_gap"):
         v = summary["validation_gap"]
         facts.append(
