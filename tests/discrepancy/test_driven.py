@@ -13,7 +13,12 @@ import yaml
 
 from panto_doe.cli import EXIT_BAD_INPUT, main
 from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.driven import InverseDynamics, gaussian, simulate
+from panto_doe.discrepancy.driven import (
+    InverseDynamics,
+    gaussian,
+    input_interpolation,
+    simulate,
+)
 from panto_doe.discrepancy.driven_generator import (
     TrueSystem,
     generate,
@@ -227,6 +232,7 @@ def test_output_error_cubic_named_with_validation(tmp_path: Path) -> None:
     assert summary["named_effect"] == "progressive_stiffness"
     assert summary["fitted"]["progressive_stiffness_N_per_m3"] == pytest.approx(8e4, rel=0.1)
     assert summary["parameter_units"]["stiffness_N_per_m"] == "V/V"
+    assert summary["input_interpolation"]["method"] == "linear"  # 33 samples a period
     gap = summary["validation_gap"]
     assert gap["after_raw"] < 0.3 * gap["before_raw"]
 
@@ -254,6 +260,7 @@ def test_mm_under_an_m_column_is_bad_input(tmp_path: Path, capsys) -> None:
         ({"sensor": {"bias_fraction": 2.0}}, "sensor.bias_fraction"),
         ({"validate": {"data": "nope.csv"}}, "validate.data"),
         ({"substeps": 0}, "substeps"),
+        ({"input_interpolation": "cubic"}, "input_interpolation"),
         ({"colour": 1}, "colour"),
     ],
 )
@@ -342,13 +349,39 @@ def test_output_error_friction_follows_exact_sticking() -> None:
     assert np.sqrt(np.mean((x - exact.x_true) ** 2)) < 0.01 * np.ptp(exact.x_true)
 
 
-def _score_table_case():
-    """``run_case`` of scripts/driven_scores.py: a case exactly as the score table runs it."""
-    path = Path(__file__).resolve().parents[2] / "scripts" / "driven_scores.py"
-    spec = importlib.util.spec_from_file_location("driven_scores", path)
+def _script(name: str):
+    """A module of scripts/ (they are not a package)."""
+    path = Path(__file__).resolve().parents[2] / "scripts" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    return module.run_case
+    return module
+
+
+def test_bandlimited_force_removes_the_input_hold_error_at_50_hz() -> None:
+    """scripts/driven_input_hold.py at 50 Hz (≈ 3 samples per period of the force's band
+    edge), true parameters: the linear hold leaves several times the position noise; the
+    band-limited reconstruction at most 0.2 × — an error e adds e² to the residual's
+    variance, at 0.2 σ 2 % to its RMS, below what the noise estimate resolves."""
+    rms = _script("driven_input_hold").misfit(50.0)
+    assert rms["linear"] > 5.0
+    assert rms["bandlimited"] < 0.2
+
+
+def test_coarse_record_gets_the_bandlimited_force_unless_declared(tmp_path: Path) -> None:
+    """The rule: band-limited below 20 samples per period of the force's 99 % bandwidth."""
+    rec = _record(SPRING, 12, duration=4.0)
+    path = _write(tmp_path, rec, {"system": SPRING, "method": "output_error"})
+    exp = load_experiment(path)
+    assert input_interpolation(exp, rec.u, 0.002)[0] == "linear"  # 500 Hz: 33 a period
+    assert input_interpolation(exp, rec.u[::10], 0.02)[0] == "bandlimited"  # 50 Hz: 3.3
+    path = _write(tmp_path, rec, {"system": SPRING, "input_interpolation": "linear"})
+    assert input_interpolation(load_experiment(path), rec.u[::10], 0.02)[0] == "linear"
+
+
+def _score_table_case():
+    """``run_case`` of scripts/driven_scores.py: a case exactly as the score table runs it."""
+    return _script("driven_scores").run_case
 
 
 @pytest.mark.slow

@@ -80,6 +80,7 @@ def upsample(samples: np.ndarray, factor: int, interpolation: str) -> np.ndarray
         fine[:] = u[:-1, None] + np.diff(u)[:, None] * (np.arange(factor) / factor)
     else:
         ext = np.pad(u, HALF_WIDTH, mode="reflect", reflect_type="odd")
-        for p, w in enumerate(phase_weights(factor)):
+        fine[:, 0] = u[:-1]  # phase 0 is the sample (the sinc's zeros, exact, not rounded)
+        for p, w in enumerate(phase_weights(factor)[1:], start=1):
             fine[:, p] = np.correlate(ext, w, mode="valid")[1 : u.size]
     return np.append(fine.ravel(), u[-1])
