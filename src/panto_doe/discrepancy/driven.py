@@ -46,7 +46,8 @@ there is no restoring spring (a drive); it needs several samples per period of t
 (the report says when the record is too coarse, :func:`samples_per_period`).
 
 ``output_error``: the position the model computes when driven by the measured force,
-against the measured position, from the measured initial state. The force between samples
+against the measured position, from an initial state fitted in every model
+(:func:`initial_state_specs`). The force between samples
 (:mod:`panto_doe.discrepancy.resample`): ``input_interpolation`` as declared, else
 band-limited (Whittaker–Shannon, a windowed sinc) when the record is coarse — fewer than
 :data:`MIN_SAMPLES_PER_PERIOD` samples per period of the force's 99 % bandwidth, where a
@@ -124,6 +125,8 @@ _DIMENSIONS = {
     "quadratic_damping_Ns2_per_m2": (1, -2, 2),
     "force_bias_N": (1, 0, 0),
     "force_drift_N": (1, 0, 0),
+    "initial_position_m": (0, 1, 0),
+    "initial_velocity_m_per_s": (0, 1, -1),
 }
 _TOP_KEYS = (
     "kind",
@@ -141,6 +144,8 @@ _TOP_KEYS = (
     "input_interpolation",
     "tolerance",
 )
+#: Output error: the fitted initial state (position, velocity) of the record.
+INITIAL_STATE = ("initial_position_m", "initial_velocity_m_per_s")
 #: Gaussian kernels are truncated at this many widths (beyond: e^−32 of the peak; at 4 the
 #: truncated second-derivative kernel has a non-zero sum, a 9 % error at 2 Hz, width 3).
 TRUNCATE = 8.0
@@ -416,7 +421,7 @@ def parameter_units(exp: DrivenExperiment) -> dict[str, str]:
     out = {}
     for name, (pf, px, ps) in _DIMENSIONS.items():
         num = [fu] * pf + ["s"] * max(ps, 0) + [xu] * max(px, 0)
-        den = [xu] * max(-px, 0)
+        den = [xu] * max(-px, 0) + ["s"] * max(-ps, 0)
         text = "·".join(_powers(num)) or "1"
         if den:
             text += "/" + "·".join(_powers(den))
@@ -911,20 +916,21 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     setup.substeps = _substeps(exp, scales, dt)
     tau = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     span = (scales["x_min"], scales["x_max"])
-    x_init, v_init = inv.Lx[0], inv.Lv[0]
+    problem_base = {**base, INITIAL_STATE[0]: inv.Lx[0], INITIAL_STATE[1]: inv.Lv[0]}
     # the reconstruction is linear and keeps constants: bias and drift subtracted after it
     u_fine = resample.upsample(u, setup.substeps, setup.interpolation)
     tau_fine = resample.upsample(tau, setup.substeps, "linear")
 
     def predict(values: dict[str, float]) -> np.ndarray:
         drive = u_fine - values["force_bias_N"] - values["force_drift_N"] * tau_fine
+        x_init, v_init = (values[name] for name in INITIAL_STATE)
         return simulate_substeps(
             values, drive, dt, x_init, v_init, setup.substeps, span, setup.v_reg, inv.smoothing
         )
 
     problem = Problem(
         kind=KIND,
-        base=base,
+        base=problem_base,
         t=t,
         y=x,
         channel=np.zeros(t.size, int),
@@ -947,6 +953,32 @@ def sensor_specs(exp: DrivenExperiment, scales) -> tuple[ParamSpec, ...]:
             b = frac * scales["force"]
             out.append(ParamSpec(name, -b, b, max(b, 1e-12), (-b, b), "declared sensor accuracy"))
     return tuple(out)
+
+
+def initial_state_specs(base: dict[str, float], scales) -> tuple[ParamSpec, ...]:
+    """Output error: the initial position and velocity, fitted in every model around their
+    filtered estimates (the first sample of L x and L ẋ, :class:`InverseDynamics`).
+
+    On a coarse record the filtered velocity at the record's first sample is poor: on four
+    records of the score table at 50 Hz (6 samples a period) it was off by 0.01–0.11 m/s of
+    a ≈ 3 m/s range, a free oscillation at the resonance of up to 18 × the position noise in
+    the first seconds, which a candidate was then judged on (a spectral peak at the dominant
+    frequency). Bounds: the estimates ± a tenth of the position range and ± the velocity
+    range, wide beside those errors.
+    """
+    half = {INITIAL_STATE[0]: 0.1 * scales["position"], INITIAL_STATE[1]: scales["velocity"]}
+    return tuple(
+        ParamSpec(
+            name,
+            base[name] - h,
+            base[name] + h,
+            0.01 * h,
+            (base[name] - h, base[name] + h),
+            "the record's first sample (filtered)",
+            off=base[name],
+        )
+        for name, h in half.items()
+    )
 
 
 # --------------------------------------------------------------------------- seeds
@@ -1122,7 +1154,11 @@ def driven_case(exp: DrivenExperiment):
     effects = driven_effects(setup.scales)
     refit = refit_specs(exp, effects, setup.scales)
     if setup.method == "output_error":
-        refit = refit + sensor_specs(exp, setup.scales)
+        refit = (
+            refit
+            + sensor_specs(exp, setup.scales)
+            + initial_state_specs(problem.base, setup.scales)
+        )
     problem.base.update(null_start(exp, problem, refit))
     seeds = driven_seeds(exp, problem, setup.scales, refit)
     fingerprint = {
