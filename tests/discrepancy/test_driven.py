@@ -233,6 +233,7 @@ def test_output_error_cubic_named_with_validation(tmp_path: Path) -> None:
     assert summary["fitted"]["progressive_stiffness_N_per_m3"] == pytest.approx(8e4, rel=0.1)
     assert summary["parameter_units"]["stiffness_N_per_m"] == "V/V"
     assert summary["input_interpolation"]["method"] == "linear"  # 33 samples a period
+    assert summary["parameter_units"]["initial_velocity_m_per_s"] == "V/s"
     gap = summary["validation_gap"]
     assert gap["after_raw"] < 0.3 * gap["before_raw"]
 
@@ -394,14 +395,8 @@ def test_output_error_score_table_cases_at_500_hz(hidden: str, seed: int) -> Non
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="at 6 samples per period output_error holds the force linear between samples: "
-    "with the true parameters that alone leaves 8.9 x the position noise "
-    "(scripts/driven_input_hold.py): the verdict is unexplained (structure left at the "
-    "resonance, no effect named), not nothing_missing",
-)
 def test_output_error_score_table_control_at_50_hz() -> None:
-    """The coarse control (≈ 6 samples per period) should be nothing_missing; it is not yet."""
+    """The coarse control (≈ 6 samples per period) is nothing_missing: the force between
+    samples reconstructed band-limited (with the linear hold it was unexplained)."""
     row = _score_table_case()(("control", 6000, "output_error", 50.0))
     assert row["verdict"] == "nothing_missing", row
