@@ -6,7 +6,11 @@ it in between (:mod:`panto_doe.discrepancy.resample`). With the true parameters 
 table's base system (m 2 kg, K 2000 N/m, C 20 Ns/m; control seed 6000 of
 scripts/driven_scores.py), this prints the RMS of model minus exact response over the
 position noise of the score table (0.05 % of the range), with the sampled force held linear,
-reconstructed band-limited, and with the exact force at every sub-step.
+reconstructed band-limited, with the exact force at every sub-step, and — the floor no
+model removes — band-limited from samples carrying the score table's force noise (0.3 % of
+the range per sample, white): at a tenth of the rate the same noise per sample has ten
+times the spectral density in the band the mechanism responds to, and its response is
+peaked at the resonance.
 
     python scripts/driven_input_hold.py
 """
@@ -31,7 +35,14 @@ SYSTEM = {
 }
 SUBSTEPS = 16  # ω h = 31.6 rad/s · 1.25 ms = 0.04 at 50 Hz: integration error negligible
 POSITION_NOISE = 0.0005  # of the range, as scripts/driven_scores.py
-HOLDS = ("linear", "bandlimited", "exact")
+FORCE_NOISE = 0.003  # of the range, per sample, as scripts/driven_scores.py
+HOLDS = ("linear", "bandlimited", "exact", "noisy")
+LABELS = {
+    "linear": "sampled force, linear",
+    "bandlimited": "sampled force, band-limited",
+    "exact": "exact force",
+    "noisy": "band-limited, with the force noise",
+}
 
 
 def misfit(fs_hz: float) -> dict[str, float]:
@@ -47,7 +58,12 @@ def misfit(fs_hz: float) -> dict[str, float]:
         if hold == "exact":
             y = simulate_substeps(SYSTEM, u(fine_t), dt, x[0], 0.0, SUBSTEPS, span, 1e-3, 2e-4)
         else:
-            y = simulate(SYSTEM, u(t), dt, x[0], 0.0, SUBSTEPS, span, 1.0, 1e-3, 2e-4, hold)
+            force = u(t)
+            if hold == "noisy":
+                spread = FORCE_NOISE * np.ptp(force)
+                force = force + np.random.default_rng(1).normal(0.0, spread, force.size)
+            how = "linear" if hold == "linear" else "bandlimited"
+            y = simulate(SYSTEM, force, dt, x[0], 0.0, SUBSTEPS, span, 1.0, 1e-3, 2e-4, how)
         out[hold] = float(np.sqrt(np.mean((y - x) ** 2)) / noise)
     return out
 
@@ -57,5 +73,5 @@ if __name__ == "__main__":
         rms = misfit(fs)
         print(
             f"{fs:g} Hz: model - exact response = "
-            + ", ".join(f"{rms[h]:.2f} x noise ({h} input)" for h in HOLDS)
+            + ", ".join(f"{rms[h]:.2f} x noise ({LABELS[h]})" for h in HOLDS)
         )
