@@ -9,6 +9,11 @@ description: Silverbox (Wigren & Schoukens 2013), base model linear
 # output_error: the record has ~10 samples per period of the resonance (~60 Hz at
 # 610 Hz), too coarse for differentiating the measured output (inverse_dynamics' bias)
 method: output_error
+# the input between samples: band-limited, output_error's default on a coarse record (3.1
+# samples per period of the input's 99 % bandwidth, 196 Hz); measured on the estimation block,
+# 99.99 % of the input's power lies below 200 Hz = 0.66 of Nyquist, inside the
+# reconstruction's pass band (0.80, discrepancy/resample.py). `input_interpolation: linear`
+# gives the earlier linear hold.
 data: ../measurements/silverbox_snls80mv.csv.gz
 rows: [40650, 127400]
 validate: {data: ../measurements/silverbox_snls80mv.csv.gz, rows: [100, 40575]}
