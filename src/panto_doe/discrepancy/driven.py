@@ -938,6 +938,7 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
         bias_fraction=0.0,
         drift_fraction=0.0,
         sigma=np.array([inv.sigma_x]),
+        measured_input=True,
     )
     return problem, setup
 

@@ -46,6 +46,9 @@ class Problem:
     ``coarse`` is the same problem with a cheaper, less accurate ``predict`` (a coarser
     integration step): :func:`fit` ranks its starts and descends on it, then finishes the
     descent on this problem, so every reported fit is of the accurate prediction.
+    ``measured_input`` is True when the model is driven by a measured, noisy input (the
+    driven kind's output_error): the input's noise then passes through the model's dynamics
+    and leaves a residual peaked at the resonance, whatever the model.
     """
 
     kind: str
@@ -61,6 +64,7 @@ class Problem:
     record_range: np.ndarray | None = None
     record_time: np.ndarray | None = None
     coarse: Problem | None = None
+    measured_input: bool = False
 
     def __post_init__(self) -> None:
         if self.block is None:

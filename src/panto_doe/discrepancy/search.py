@@ -41,7 +41,10 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    misfit that no library effect removes can fail to pay although something is missing
    (a stiffness drifting during a free decay: 13–29 × the noise). Coloured noise, which the
    fourth-difference estimate under-reads, is smooth across the octave around f0 and keeps
-   ``nothing_missing``.
+   ``nothing_missing``. Not applied when the model is driven by a measured input
+   (``Problem.measured_input``, output_error): the response to the input's noise peaks at
+   the resonance by construction (at 500 Hz it alone is 1.1 × the position noise on the
+   driven generator's records), so structure there is no evidence of a missing effect.
 
 References
 ----------
@@ -422,6 +425,8 @@ def _structured_gap(problem: Problem, null: FitResult) -> str:
     frequency (:func:`structure_at_dominant_frequency`, first channel) — a deterministic
     misfit of the motion itself, which coloured sensor noise, smooth across the octave
     around f0, does not have."""
+    if problem.measured_input:  # the input noise's response is structured (rule 6)
+        return ""
     noise = _noise(problem)
     before = systematic(problem, null)
     floor = noise_resolution(problem.y.size) * noise
