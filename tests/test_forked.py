@@ -61,20 +61,25 @@ def test_ctrl_c_stops_the_parent_and_the_children_print_no_traceback(tmp_path) -
 
     script = tmp_path / "interrupted.py"
     script.write_text(
-        "import time\n"
+        "import pathlib, sys, time\n"
         "from panto_doe.forked import map_forked\n"
-        "print('started', flush=True)\n"
-        "map_forked(lambda item: time.sleep(30), [0, 1], 2)\n"
+        "def work(item):\n"
+        "    pathlib.Path(sys.argv[1], str(item)).touch()\n"
+        "    time.sleep(30)\n"
+        "map_forked(work, [0, 1], 2)\n"
     )
     proc = subprocess.Popen(
-        [sys.executable, str(script)],
+        [sys.executable, str(script), str(tmp_path)],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         start_new_session=True,  # its own process group, as a command started in a terminal
     )
-    assert proc.stdout is not None and proc.stdout.readline() == "started\n"
-    time.sleep(1.0)  # the children are forked and sleeping
+    # both children at work (a fixed wait raced with the fork on a loaded machine)
+    deadline = time.monotonic() + 60.0
+    while not all((tmp_path / name).exists() for name in ("0", "1")):
+        assert time.monotonic() < deadline and proc.poll() is None
+        time.sleep(0.05)
     start = time.monotonic()
     os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C reaches the whole group, children too
     _, stderr = proc.communicate(timeout=20)

@@ -57,19 +57,20 @@ def map_forked(fn: Callable[[Item], Result], items: Sequence[Item], workers: int
     for stream in (sys.stdout, sys.stderr):
         stream.flush()  # a child flushes its copy of the buffers at exit: no double output
     children, readers = [], []
-    gc.freeze()  # the children's collections skip the parent's objects (see the docstring)
-    try:
-        for k in range(processes):
-            reader, writer = context.Pipe(duplex=False)
-            indices = range(k, len(items), processes)
-            child = context.Process(target=_serve, args=(fn, items, indices, writer), daemon=True)
-            child.start()
-            writer.close()
-            children.append(child)
-            readers.append(reader)
-    finally:
-        gc.unfreeze()
-    try:
+    try:  # an interruption while forking also ends the children started so far
+        gc.freeze()  # the children's collections skip the parent's objects (see the docstring)
+        try:
+            for k in range(processes):
+                reader, writer = context.Pipe(duplex=False)
+                indices = range(k, len(items), processes)
+                args = (fn, items, indices, writer)
+                child = context.Process(target=_serve, args=args, daemon=True)
+                child.start()
+                writer.close()
+                children.append(child)
+                readers.append(reader)
+        finally:
+            gc.unfreeze()
         return _collect(children, readers, len(items))
     finally:
         for child in children:
