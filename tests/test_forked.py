@@ -61,8 +61,11 @@ def test_ctrl_c_stops_the_parent_and_the_children_print_no_traceback(tmp_path) -
 
     script = tmp_path / "interrupted.py"
     script.write_text(
-        "import pathlib, sys, time\n"
+        "import pathlib, signal, sys, time\n"
         "from panto_doe.forked import map_forked\n"
+        # as in a terminal: a background job of a non-interactive shell (CI) inherits
+        # Ctrl-C ignored, and Python then installs no KeyboardInterrupt handler
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "def work(item):\n"
         "    pathlib.Path(sys.argv[1], str(item)).touch()\n"
         "    time.sleep(30)\n"
