@@ -12,6 +12,7 @@ loads the experiment. ``tests/study/test_fuzz_studies.py`` fuzzes study files as
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import math
 import shutil
@@ -137,6 +138,36 @@ def _preload_design_libraries() -> None:
     import pydoe  # noqa: F401
     from scipy import stats  # noqa: F401
     from scipy.stats import qmc  # noqa: F401
+
+    _validate_once()
+
+
+@functools.cache
+def _validate_once() -> None:
+    """One validation of a 2-factor study per process: the modules ``validate`` imports on
+    its first call are then loaded outside the timed region (hypothesis saw 2.4 s CPU on a
+    first call, under 1 s on its re-run)."""
+    study = {
+        "name": "warm",
+        "model": {"parameter_set": "larsson_drugge_table1"},
+        "run": {"speed_kmh": 220.0},
+        "factors": [
+            {
+                "name": f"X{i}",
+                "path": p,
+                "unit": "u",
+                "low": VALUES[p] * 0.9,
+                "high": VALUES[p] * 1.1,
+            }
+            for i, p in enumerate(POSITIVE_PATHS[:2])
+        ],
+        "design": {"type": "full_factorial_2level"},
+        "responses": ["sum_std_N"],
+    }
+    with tempfile.TemporaryDirectory() as folder:
+        path = Path(folder) / "warm.yaml"
+        path.write_text(yaml.safe_dump(study))
+        _cli(["validate", str(path)], (EXIT_OK,))
 
 
 @settings(FUZZ, max_examples=150)
