@@ -142,31 +142,31 @@ def _preload_design_libraries() -> None:
     _validate_once()
 
 
+def _size_study(path: Path, k: int, kind: str, options: dict, speeds: list[float]) -> Path:
+    """Write a study of the first ``k`` positive factors (±10 %) and this design to ``path``."""
+    factors = [
+        {"name": f"X{i}", "path": p, "unit": "u", "low": VALUES[p] * 0.9, "high": VALUES[p] * 1.1}
+        for i, p in enumerate(POSITIVE_PATHS[:k])
+    ]
+    study = {
+        "name": "fuzz_size",
+        "model": {"parameter_set": "larsson_drugge_table1"},
+        "run": {"speed_kmh": speeds[0]} if len(speeds) == 1 else {"speeds_kmh": speeds},
+        "factors": factors,
+        "design": {"type": kind, "options": options},
+        "responses": ["sum_std_N"],
+    }
+    path.write_text(yaml.safe_dump(study))
+    return path
+
+
 @functools.cache
 def _validate_once() -> None:
     """One validation of a 2-factor study per process: the modules ``validate`` imports on
     its first call are then loaded outside the timed region (hypothesis saw 2.4 s CPU on a
     first call, under 1 s on its re-run)."""
-    study = {
-        "name": "warm",
-        "model": {"parameter_set": "larsson_drugge_table1"},
-        "run": {"speed_kmh": 220.0},
-        "factors": [
-            {
-                "name": f"X{i}",
-                "path": p,
-                "unit": "u",
-                "low": VALUES[p] * 0.9,
-                "high": VALUES[p] * 1.1,
-            }
-            for i, p in enumerate(POSITIVE_PATHS[:2])
-        ],
-        "design": {"type": "full_factorial_2level"},
-        "responses": ["sum_std_N"],
-    }
     with tempfile.TemporaryDirectory() as folder:
-        path = Path(folder) / "warm.yaml"
-        path.write_text(yaml.safe_dump(study))
+        path = _size_study(Path(folder) / "warm.yaml", 2, "full_factorial_2level", {}, [220.0])
         _cli(["validate", str(path)], (EXIT_OK,))
 
 
@@ -188,21 +188,7 @@ def _validate_once() -> None:
     speeds=st.lists(st.floats(1, 600), min_size=1, max_size=4),
 )
 def test_study_design_sizes(tmp_path: Path, k, kind, options, speeds) -> None:
-    tmp_path = _fresh(tmp_path)
-    factors = [
-        {"name": f"X{i}", "path": p, "unit": "u", "low": VALUES[p] * 0.9, "high": VALUES[p] * 1.1}
-        for i, p in enumerate(POSITIVE_PATHS[:k])
-    ]
-    study = {
-        "name": "fuzz_size",
-        "model": {"parameter_set": "larsson_drugge_table1"},
-        "run": {"speed_kmh": speeds[0]} if len(speeds) == 1 else {"speeds_kmh": speeds},
-        "factors": factors,
-        "design": {"type": kind, "options": options},
-        "responses": ["sum_std_N"],
-    }
-    path = tmp_path / "size.yaml"
-    path.write_text(yaml.safe_dump(study))
+    path = _size_study(_fresh(tmp_path) / "size.yaml", k, kind, options, speeds)
     _preload_design_libraries()
     start = time.process_time()
     code, _ = _cli(["validate", str(path)], (EXIT_OK, EXIT_BAD_INPUT))

@@ -443,6 +443,11 @@ def _structured_gap(problem: Problem, null: FitResult) -> str:
     )
 
 
+def _ranked(candidates: list[Candidate]) -> list[Candidate]:
+    """The scored candidates (finite ΔBIC), best first."""
+    return sorted((c for c in candidates if np.isfinite(c.delta_bic)), key=lambda c: c.delta_bic)
+
+
 def _nothing_missing(problem: Problem, null: FitResult, candidates, notes=None) -> SearchOutcome:
     """``nothing_missing`` — or ``unexplained`` with the reason and the best candidate
     reported, not named, when the base model's residual is far above the noise and
@@ -450,9 +455,7 @@ def _nothing_missing(problem: Problem, null: FitResult, candidates, notes=None) 
     notes = list(notes or [])
     why = _structured_gap(problem, null)
     if why:
-        ranked = sorted(
-            (c for c in candidates if np.isfinite(c.delta_bic)), key=lambda c: c.delta_bic
-        )
+        ranked = _ranked(candidates)
         best = ranked[0] if ranked else None
         closed = _closure(problem, null, best.result) if best else None
         return SearchOutcome(
@@ -485,7 +488,7 @@ def _plausible_best(ranked: list[Candidate]) -> tuple[Candidate, list[str]] | No
 def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> SearchOutcome:
     """The verdict from the scored candidates (module docstring, rules 2, 3, 5 and the
     plausibility checks of :mod:`panto_doe.discrepancy.plausibility`)."""
-    ranked = sorted([c for c in candidates if np.isfinite(c.delta_bic)], key=lambda c: c.delta_bic)
+    ranked = _ranked(candidates)
     if not ranked or ranked[0].delta_bic > -DELTA_BIC_MARGIN:
         return _nothing_missing(problem, null, candidates)
     gap_before = nrmse(problem, null)

@@ -66,13 +66,28 @@ def save_figure(fig: Figure, stem: str | Path) -> list[Path]:
     """
     fig.set_dpi(DPI)
     box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
+    paths = write_files(fig, stem, FORMATS, DPI, bbox_inches=box)
+    fig.clear()
+    return paths
+
+
+def write_files(
+    fig: Figure,
+    stem: str | Path,
+    formats: Sequence[str],
+    dpi: float,
+    bbox_inches: Bbox | None = None,
+) -> list[Path]:
+    """Write ``fig`` as ``stem.FORMAT`` for each of ``formats``, atomically, the same bytes
+    for the same figure (:data:`METADATA`, :data:`FIXED_IDS`); return the paths."""
     paths = []
     with rc_context(FIXED_IDS):
-        for fmt in FORMATS:
+        for fmt in formats:
             buffer = io.BytesIO()
-            fig.savefig(buffer, format=fmt, dpi=DPI, bbox_inches=box, metadata=METADATA[fmt])
+            fig.savefig(
+                buffer, format=fmt, dpi=dpi, bbox_inches=bbox_inches, metadata=METADATA[fmt]
+            )
             paths.append(atomic_write_bytes(Path(f"{stem}.{fmt}"), buffer.getvalue()))
-    fig.clear()
     return paths
 
 

@@ -6,17 +6,14 @@ written atomically; SVGs are made reproducible by a fixed hash salt and no date 
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from pathlib import Path
 
-import matplotlib
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from panto_doe.doe.plots import FIXED_IDS, METADATA, place_labels
-from panto_doe.io import atomic_write_bytes
+from panto_doe.doe.plots import place_labels, write_files
 from panto_doe.report.criteria import (
     EN50367_MIN_SPEED_KMH,
     SIGMA_LIMIT_RATIO,
@@ -32,13 +29,7 @@ def save_figure(
 ) -> list[Path]:
     """Write ``stem.png`` and ``stem.svg`` (or the ``formats`` given) into ``out_dir``;
     return the paths written."""
-    paths = []
-    with matplotlib.rc_context(FIXED_IDS):
-        for fmt in formats:
-            buffer = io.BytesIO()
-            figure.savefig(buffer, format=fmt, dpi=PNG_DPI, metadata=METADATA[fmt])
-            paths.append(atomic_write_bytes(out_dir / f"{stem}.{fmt}", buffer.getvalue()))
-    return paths
+    return write_files(figure, out_dir / stem, formats, PNG_DPI)
 
 
 def contact_force_figure(
