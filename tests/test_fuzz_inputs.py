@@ -12,7 +12,7 @@ loads the experiment. ``tests/study/test_fuzz_studies.py`` fuzzes study files as
 from __future__ import annotations
 
 import contextlib
-import functools
+import gc
 import io
 import math
 import shutil
@@ -139,8 +139,6 @@ def _preload_design_libraries() -> None:
     from scipy import stats  # noqa: F401
     from scipy.stats import qmc  # noqa: F401
 
-    _validate_once()
-
 
 def _size_study(path: Path, k: int, kind: str, options: dict, speeds: list[float]) -> Path:
     """Write a study of the first ``k`` positive factors (±10 %) and this design to ``path``."""
@@ -158,16 +156,6 @@ def _size_study(path: Path, k: int, kind: str, options: dict, speeds: list[float
     }
     path.write_text(yaml.safe_dump(study))
     return path
-
-
-@functools.cache
-def _validate_once() -> None:
-    """One validation of a 2-factor study per process: the modules ``validate`` imports on
-    its first call are then loaded outside the timed region (hypothesis saw 2.4 s CPU on a
-    first call, under 1 s on its re-run)."""
-    with tempfile.TemporaryDirectory() as folder:
-        path = _size_study(Path(folder) / "warm.yaml", 2, "full_factorial_2level", {}, [220.0])
-        _cli(["validate", str(path)], (EXIT_OK,))
 
 
 @settings(FUZZ, max_examples=150)
@@ -190,11 +178,19 @@ def _validate_once() -> None:
 def test_study_design_sizes(tmp_path: Path, k, kind, options, speeds) -> None:
     path = _size_study(_fresh(tmp_path) / "size.yaml", k, kind, options, speeds)
     _preload_design_libraries()
-    start = time.process_time()
-    code, _ = _cli(["validate", str(path)], (EXIT_OK, EXIT_BAD_INPUT))
     # counted, not built: an enumeration of a huge design takes seconds to hours of CPU; the
-    # libraries the designs import lazily are loaded first, so their import is not counted
-    assert time.process_time() - start < 1.0
+    # libraries the designs import lazily are loaded first, so their import is not counted,
+    # nor is a garbage collection of the long-lived test process's heap (CI: 1.0 and 2.4 s
+    # CPU on a first call that took 0.25 s on its re-run)
+    gc.collect()
+    gc.disable()
+    try:
+        start = time.process_time()
+        code, _ = _cli(["validate", str(path)], (EXIT_OK, EXIT_BAD_INPUT))
+        counted_s = time.process_time() - start
+    finally:
+        gc.enable()
+    assert counted_s < 1.0
     if _points(kind, k, options) > MAX_RUNS or len(speeds) > 1:
         assert code == EXIT_BAD_INPUT
 
