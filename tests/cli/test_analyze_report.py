@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 import pandas as pd
+import pytest
 from cli_helpers import run_cli
 
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK
@@ -35,7 +36,9 @@ def test_analyze_writes_the_html_report_with_text_levels(tmp_path: Path) -> None
     assert summary["coding"]["wear"]["levels"] == ["new", "worn"]  # alphabetical: new is −1
     effects = pd.read_csv(out / "effects.csv").set_index("term")["effect"]
     by_wear = frame.groupby("wear")["y_N"].mean()
-    assert effects["wear"] == by_wear["worn"] - by_wear["new"]  # 7.0: exact in binary
+    # 7.0 from the cell means; the analysis gets it from a least-squares solve, exact only to
+    # a few ulp (7.000000000000001 with numpy 2.4): 1e-12 relative is far below any real error
+    assert effects["wear"] == pytest.approx(by_wear["worn"] - by_wear["new"], rel=1e-12)
     page = (out / "report.html").read_text(encoding="utf-8")
     for section in ("<h2>Factors</h2>", "<h2>Runs</h2>", "Analysis of y_N", "Verdict rule"):
         assert section in page, section
