@@ -63,6 +63,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from panto_doe.model.exudyn_loader import load_exudyn
+from panto_doe.model.roots import find_root
 
 
 class MathNamespace(Protocol):
@@ -282,6 +283,8 @@ def contact_force(m: MathNamespace, penetration: Any, p: Any) -> Any:
 
 def contact_penetration_m(p: Any, force_N: float) -> float:
     """Penetration [m] at which the penalty contact of ``p`` carries ``force_N`` (static)."""
-    from scipy.optimize import brentq
 
-    return brentq(lambda d: float(contact_force(NUMPY_MATH, d, p)) - force_N, 0.0, 1.0, xtol=1e-15)
+    def residual(d: float) -> float:
+        return float(contact_force(NUMPY_MATH, d, p)) - force_N
+
+    return find_root(residual, 0.0, 1.0, xtol=1e-15)

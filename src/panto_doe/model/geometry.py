@@ -23,7 +23,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.optimize import brentq
+
+from panto_doe.model.roots import find_root
 
 if TYPE_CHECKING:
     from panto_doe.model.pantograph import Frame
@@ -61,7 +62,7 @@ def _theta2_for(frame: Frame, A2: np.ndarray, rod_m: float, theta1: float, guess
         D = _points(frame, theta1, theta2)[3]
         return float(np.linalg.norm(D - A2) - rod_m)
 
-    return brentq(residual, guess - 0.5, guess + 0.5, xtol=1e-14)
+    return find_root(residual, guess - 0.5, guess + 0.5, xtol=1e-14)
 
 
 def _head_velocity(frame: Frame, A2: np.ndarray, theta1: float, theta2: float) -> np.ndarray:
@@ -84,7 +85,7 @@ def _vertical_path_base_x(frame: Frame, theta1: float, theta2: float) -> float:
     values = [residual(x) for x in grid]
     for left, right, fl, fr in zip(grid[:-1], grid[1:], values[:-1], values[1:], strict=True):
         if fl * fr < 0 and abs(fl) + abs(fr) < 2.0:  # a root, not the sign flip at a pole
-            return brentq(residual, left, right, xtol=1e-12)
+            return find_root(residual, left, right, xtol=1e-12)
     raise ValueError("no coupling-rod base point gives a vertical head path for this geometry")
 
 

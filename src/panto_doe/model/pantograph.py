@@ -49,7 +49,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from scipy.optimize import brentq
 
 from panto_doe.model.builder import GRAVITY_M_PER_S2, Builder
 from panto_doe.model.catenary import ColumnReader, ContactPoint
@@ -57,6 +56,7 @@ from panto_doe.model.catenary.interface import PantographKind
 from panto_doe.model.fields import any_sign, nonneg, positive
 from panto_doe.model.forces import NUMPY_MATH, MathNamespace, frame_force, suspension_force
 from panto_doe.model.geometry import FrameGeometry, frame_geometry
+from panto_doe.model.roots import find_root
 
 if TYPE_CHECKING:
     from panto_doe.model.parameters import Parameters
@@ -144,7 +144,7 @@ def static_state(parameters: Parameters, speed_kmh: float) -> StaticState:
     def residual(z: float) -> float:
         return float(2.0 * suspension_force(NUMPY_MATH, z, 0.0, hs) - per_strip - strip_weight)
 
-    compression = brentq(residual, -0.01, 0.5, xtol=1e-13)
+    compression = find_root(residual, -0.01, 0.5, xtol=1e-13)
     uplift = total + GRAVITY_M_PER_S2 * (hd.mass_kg + 2.0 * hd.strip_mass_kg)
     return StaticState(per_strip, compression, uplift)
 
