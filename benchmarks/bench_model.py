@@ -107,7 +107,7 @@ def _run(params: Any, settings: dict[str, Any], tweak: Tweak) -> tuple[float, fl
     finally:
         model.reset()
     metrics = compute_metrics(ts, params.catenary.span_length_m, run.eval_spans)
-    return time.process_time() - start, float(ts["time_s"].iloc[-1]), metrics
+    return time.process_time() - start, float(ts["time_s"][-1]), metrics
 
 
 def _deviation(m: dict, ref: dict, statistic: str) -> float:

@@ -81,7 +81,7 @@ def _measure(
             model.reset()
         cpu.append(time.process_time() - start_cpu)
         wall.append(time.perf_counter() - start)
-    return statistics.median(cpu), statistics.median(wall), float(ts["time_s"].iloc[-1])
+    return statistics.median(cpu), statistics.median(wall), float(ts["time_s"][-1])
 
 
 def main() -> None:

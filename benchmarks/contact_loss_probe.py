@@ -98,10 +98,10 @@ def _run(task: Task) -> dict[str, Any]:
     finally:
         model.reset()
     span = params.catenary.span_length_m
-    x = ts["position_m"].to_numpy()
+    x = ts["position_m"]
     window = (x >= run.eval_spans[0] * span) & (x < run.eval_spans[1] * span)
-    forces = {s: ts[f"contact_force_{s}_N"].to_numpy() for s in STRIPS}
-    return {"task": task, "t": ts["time_s"].to_numpy(), "window": window, "forces": forces}
+    forces = {s: ts[f"contact_force_{s}_N"] for s in STRIPS}
+    return {"task": task, "t": ts["time_s"], "window": window, "forces": forces}
 
 
 def _sigma(run: dict[str, Any], strip: str, band_hz: float = 0.0) -> float:

@@ -118,9 +118,13 @@ def write_table(path: str | os.PathLike[str], frame: Any) -> list[Path]:
 TIMESERIES_DIGITS = 9
 
 
-def timeseries_csv(frame: Any) -> str:
-    """CSV text of a numeric time series (a DataFrame of float columns, no index): a header
-    line, then one row per sample with :data:`TIMESERIES_DIGITS` significant digits."""
+def timeseries_csv(columns: Any) -> str:
+    """CSV text of a numeric time series: a header line, then one row per sample with
+    :data:`TIMESERIES_DIGITS` significant digits.
+
+    ``columns`` maps each column name to its values (a dict of arrays, or a DataFrame of
+    float columns, whose index is not written).
+    """
     import io
 
     import numpy as np
@@ -128,10 +132,10 @@ def timeseries_csv(frame: Any) -> str:
     buffer = io.StringIO()
     np.savetxt(
         buffer,
-        frame.to_numpy(dtype=float),
+        np.column_stack([np.asarray(columns[name], dtype=float) for name in columns]),
         fmt=f"%.{TIMESERIES_DIGITS}g",
         delimiter=",",
-        header=",".join(map(str, frame.columns)),
+        header=",".join(map(str, columns)),
         comments="",
     )
     return buffer.getvalue()

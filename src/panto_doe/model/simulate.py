@@ -17,11 +17,12 @@ zero contact force). ``sum_std_N`` = σ_front + σ_rear (the response of seed Ta
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from panto_doe.model.assembly import BuiltModel, build_model
 from panto_doe.model.catenary import CATENARY_KINDS
@@ -30,6 +31,14 @@ from panto_doe.model.filters import lowpass
 from panto_doe.model.metrics import SUM_STD, SUPPORT_UPLIFT
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+#: A time series as its columns: name → values, one per sample, in the order written.
+#: What the solve returns and the CSV is written from; a DataFrame of the same columns is
+#: accepted wherever one is read (``ts[name]``, iteration over the names).
+Columns = Mapping[str, np.ndarray]
 
 #: Fewest system coordinates (ODE2 + algebraic) solved with Exudyn's sparse linear solver:
 #: one WBL88 on the lumped line (44 + 45) solves 2-8 % faster sparse than dense, two 1.3x and
@@ -48,21 +57,29 @@ class SimulationResult:
 
     Attributes
     ----------
-    timeseries : pandas.DataFrame
-        ``time_s, position_m`` (head centre, x = 0 at a pole), ``contact_force_{front,rear,
-        total}_N``, ``travel_{front,rear}_{left,right}_m`` (suspension compression from the
-        top stop), ``suspension_force_..._N``, ``strip_height_{front,rear}_m``,
-        ``head_height_m`` and ``frame_damper_force_N`` (full configuration),
-        ``catenary_w_{front,rear}_m``.
+    columns : dict[str, numpy.ndarray]
+        The time series (:data:`Columns`): ``time_s, position_m`` (head centre, x = 0 at a
+        pole), ``contact_force_{front,rear,total}_N``, ``travel_{front,rear}_{left,right}_m``
+        (suspension compression from the top stop), ``suspension_force_..._N``,
+        ``strip_height_{front,rear}_m``, ``head_height_m`` and ``frame_damper_force_N`` (full
+        configuration), ``catenary_w_{front,rear}_m``.
     metrics : dict
         ``{"total"|"front"|"rear": {statistic: value}, "sum_std_N": float}``.
     wall_time_s : float
         Build + solve wall time.
     """
 
-    timeseries: pd.DataFrame
+    columns: dict[str, np.ndarray]
     metrics: dict[str, Any]
     wall_time_s: float
+
+    @cached_property
+    def timeseries(self) -> pd.DataFrame:
+        """The time series as a DataFrame (built on first use: pandas costs ~0.5 s CPU to
+        import, more than ``panto-doe simulate`` needs besides the simulation)."""
+        import pandas as pd  # deferred: ~0.5 s CPU, not needed to write or evaluate a run
+
+        return pd.DataFrame(self.columns)
 
 
 def solver_settings(run: RunConditions, end_time_s: float, model: BuiltModel | None = None) -> Any:
@@ -103,7 +120,7 @@ def end_time_s(model: BuiltModel) -> float:
     return model.travel_m / model.run.speed_m_per_s
 
 
-def _timeseries(model: BuiltModel) -> pd.DataFrame:
+def _timeseries(model: BuiltModel) -> dict[str, np.ndarray]:
     """Tidy time series: time, head-centre position, contact forces and total, the rest."""
     columns = model.columns()
     time_s = columns.pop("time_s")
@@ -115,7 +132,7 @@ def _timeseries(model: BuiltModel) -> pd.DataFrame:
         "contact_force_total_N": np.sum(list(forces.values()), axis=0),
         **columns,
     }
-    return pd.DataFrame(out)
+    return out
 
 
 def contact_statistics(force_N: np.ndarray) -> dict[str, float]:
@@ -133,17 +150,17 @@ def contact_statistics(force_N: np.ndarray) -> dict[str, float]:
     }
 
 
-def contact_names(timeseries: pd.DataFrame) -> list[str]:
+def contact_names(timeseries: Columns | pd.DataFrame) -> list[str]:
     """Contact points of a time series (``contact_force_{name}_N`` columns, not the total)."""
     return [
         c[len("contact_force_") : -len("_N")]
-        for c in timeseries.columns
+        for c in timeseries
         if c.startswith("contact_force_") and c != "contact_force_total_N"
     ]
 
 
 def compute_metrics(
-    timeseries: pd.DataFrame,
+    timeseries: Columns | pd.DataFrame,
     span_length_m: float,
     eval_spans: tuple[int, int],
     lowpass_hz: float = 0.0,
@@ -161,8 +178,8 @@ def compute_metrics(
     ``uplift_at_support_max_mm`` (when the catenary records support uplift) the largest
     uplift of the contact wire at the supports inside the window, whole run long.
     """
-    x = timeseries["position_m"].to_numpy()
-    time_s = timeseries["time_s"].to_numpy()
+    x = np.asarray(timeseries["position_m"])
+    time_s = np.asarray(timeseries["time_s"])
     names = contact_names(timeseries)
     offsets = head_offsets_m or {}
     metrics: dict[str, Any] = {}
@@ -171,7 +188,7 @@ def compute_metrics(
         window = (head >= eval_spans[0] * span_length_m) & (head < eval_spans[1] * span_length_m)
         if window.sum() < 2:
             raise SimulationError(f"evaluation window of {key} holds fewer than 2 samples")
-        force = timeseries[f"contact_force_{key}_N"].to_numpy()
+        force = np.asarray(timeseries[f"contact_force_{key}_N"])
         if lowpass_hz > 0:
             force = lowpass(time_s, force, lowpass_hz)
         metrics[key] = contact_statistics(force[window])
@@ -183,17 +200,17 @@ def compute_metrics(
 
 
 def _support_uplift_mm(
-    timeseries: pd.DataFrame, span_length_m: float, eval_spans: tuple[int, int]
+    timeseries: Columns | pd.DataFrame, span_length_m: float, eval_spans: tuple[int, int]
 ) -> float | None:
     """Largest uplift [mm] at the supports ``eval_spans[0] .. eval_spans[1]`` (None: none)."""
     prefix = "uplift_at_support_"
-    supports = [c for c in timeseries.columns if c.startswith(prefix)]
+    supports = [c for c in timeseries if c.startswith(prefix)]
     inside = [
         c for c in supports if eval_spans[0] <= int(c[len(prefix) : -len("_m")]) <= eval_spans[1]
     ]
     if not inside:
         return None
-    return float(1e3 * timeseries[inside].to_numpy().max())
+    return float(1e3 * max(np.max(timeseries[c]) for c in inside))
 
 
 def lowpass_hz(model_or_parameters: Any, run: RunConditions) -> float:
@@ -204,8 +221,9 @@ def lowpass_hz(model_or_parameters: Any, run: RunConditions) -> float:
     return CATENARY_KINDS[parameters.catenary_kind].default_lowpass_hz
 
 
-def run_model(model: BuiltModel, settings: Any = None) -> pd.DataFrame:
-    """Solve an assembled model and return its time series (SimulationError on failure).
+def run_model(model: BuiltModel, settings: Any = None) -> dict[str, np.ndarray]:
+    """Solve an assembled model and return its time series' columns (SimulationError on
+    failure).
 
     ``settings``: Exudyn SimulationSettings to solve with (None: :func:`solver_settings`;
     benchmarks/bench_model.py passes modified ones to measure solver levers).
@@ -232,7 +250,8 @@ def run_model(model: BuiltModel, settings: Any = None) -> pd.DataFrame:
         raise SimulationError(f"solver did not converge at {run}")
     ts = _timeseries(model)
     sample_s = max(run.time_step_s, settings.solution.sensors.writePeriod)
-    if not np.isfinite(ts.to_numpy()).all() or ts["time_s"].iloc[-1] < t_end - 1.5 * sample_s:
+    finite = all(np.isfinite(values).all() for values in ts.values())
+    if not finite or ts["time_s"][-1] < t_end - 1.5 * sample_s:
         raise SimulationError(f"incomplete or non-finite solution at {run}")
     return ts
 

@@ -44,8 +44,6 @@ from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from panto_doe.errors import InputError
 from panto_doe.model.catenary.interface import CatenaryKind, ColumnReader, ContactPoint
@@ -59,6 +57,8 @@ from panto_doe.model.forces import (
 )
 
 if TYPE_CHECKING:
+    import scipy.sparse as sp
+
     from panto_doe.model.builder import Builder
 
 GRAVITY_M_PER_S2 = 9.81
@@ -210,6 +210,10 @@ class Matrices:
 
 def matrices(cp: FECatenary, m: Mesh) -> Matrices:
     """Assemble M, K (wires, steady arms, messenger supports) and the gravity load vector."""
+    # deferred: scipy.sparse costs ~0.45 s CPU to import, and a run on the lumped line
+    # (the catenary/__init__ registry imports this module) needs none of it
+    import scipy.sparse as sp
+
     n = m.n_coordinates
     rows, cols, kv, mv = [], [], [], []
     gravity = np.zeros(n)
@@ -276,6 +280,8 @@ class StaticDesign:
 
 def _held_solve(K: sp.csr_matrix, f: np.ndarray, held: np.ndarray, values: np.ndarray) -> tuple:
     """Solve K q = f + R with q[held] = values; R (reactions) nonzero only at ``held``."""
+    import scipy.sparse.linalg as spla  # deferred: as in matrices()
+
     n = K.shape[0]
     free = np.setdiff1d(np.arange(n), held)
     q = np.zeros(n)
@@ -337,6 +343,8 @@ def static_design(cp: FECatenary, n_spans: int) -> StaticDesign:
 
 def elasticity_m_per_N(cp: FECatenary, n_spans: int, x_m: np.ndarray) -> np.ndarray:
     """Static CW uplift per unit upward force [m/N] at ``x_m``, droppers taut, anchors pinned."""
+    import scipy.sparse.linalg as spla  # deferred: as in matrices()
+
     m = mesh(cp, n_spans)
     mats = matrices(cp, m)
     K = mats.K.tolil()
