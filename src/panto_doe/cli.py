@@ -28,7 +28,7 @@ from panto_doe.doe.executors.common import WorkerSetupError
 from panto_doe.errors import InputError
 from panto_doe.io import output_folder
 from panto_doe.resources import DEFAULT_PARAMETER_SET, resolve_experiment
-from panto_doe.study.tools import FIGURE_FORMATS
+from panto_doe.study.tools import DEFAULT_FIGURE, FIGURE_FORMATS
 
 if TYPE_CHECKING:
     from panto_doe.study import RunSummary
@@ -52,7 +52,7 @@ examples:
   panto-doe report results/larsson_drugge_table3
   panto-doe simulate --speed 220 --out results/one_run
   panto-doe simulate --param-set corrected_model.yaml --set head_suspension.friction_N=0.5 \\
-      --speed 200 --out results/corrected
+      --speed 200 --figure png --out results/corrected
   panto-doe analyze lab.csv --factors A,B,C --response y --out results/lab
   panto-doe compare results/larsson_drugge_table3 results/larsson_drugge_table3_fe --out results/cmp
   panto-doe discrepancy data/experiments/free_decay_friction.yaml --out results/decay
@@ -119,6 +119,7 @@ def _folder_options(sub: argparse.ArgumentParser) -> None:
 
 def _version_text() -> str:
     """``panto-doe --version``: the package version, and Exudyn's without importing it."""
+    # deferred: importlib.metadata and the look-up cost ~40 ms CPU, paid only on --version
     import importlib.metadata
 
     try:
@@ -126,6 +127,18 @@ def _version_text() -> str:
     except importlib.metadata.PackageNotFoundError:
         exudyn = "not installed"
     return f"panto-doe {panto_doe.__version__} (exudyn {exudyn})"
+
+
+class _VersionAction(argparse.Action):
+    """``--version``: print :func:`_version_text` and exit 0; the text is made only when the
+    option is given (argparse's own version action needs it when the parser is built)."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: object) -> None:
+        super().__init__(option_strings, dest, nargs=0, default=argparse.SUPPRESS, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, *args: object) -> None:
+        print(_version_text())
+        parser.exit()
 
 
 def _model_options(sub: argparse.ArgumentParser) -> None:
@@ -156,7 +169,7 @@ def build_parser() -> argparse.ArgumentParser:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     parser.add_argument("--quiet", "-q", action="store_true", help="no progress bar or summary")
-    parser.add_argument("--version", action="version", version=_version_text())
+    parser.add_argument("--version", action=_VersionAction, help="show the version and exit")
     commands = parser.add_subparsers(
         dest="command", required=True, metavar="COMMAND", parser_class=_Parser
     )
@@ -212,7 +225,8 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("results", help="results folder written by 'panto-doe run'")
 
     simulate = command(
-        "simulate", "one run: timeseries.csv, metrics.json and a contact-force figure"
+        "simulate",
+        "one run: timeseries.csv and metrics.json (and a contact-force figure with --figure)",
     )
     simulate.add_argument(
         "--param-set",
@@ -244,8 +258,9 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument(
         "--figure",
         choices=tuple(FIGURE_FORMATS),
-        default="png",
-        help="format of the contact-force figure, or none (default png)",
+        default=DEFAULT_FIGURE,
+        help=f"write the contact-force figure as png, svg or both (default {DEFAULT_FIGURE}: "
+        "drawing it costs more CPU than the rest of the command besides the simulation)",
     )
     simulate.add_argument("--out", required=True, help="output folder")
 
@@ -340,7 +355,9 @@ def _simulate(args: argparse.Namespace, quiet: bool) -> int:
         print(f"panto-doe: the run failed: {error}", file=sys.stderr)
         return EXIT_RUNS_FAILED
     figures = [f"contact_force.{fmt}" for fmt in tools.FIGURE_FORMATS[args.figure]]
-    _say(quiet, f"{', '.join(['timeseries.csv', 'metrics.json', *figures])} written to {out_dir}")
+    hint = "" if figures else " (--figure png also draws the contact force)"
+    written = ", ".join([tools.TIMESERIES_FILE, tools.METRICS_FILE, *figures])
+    _say(quiet, f"{written} written to {out_dir}{hint}")
     return EXIT_OK
 
 

@@ -95,7 +95,7 @@ def test_design_and_validate(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     assert "4 run(s)" in capsys.readouterr().out
 
 
-def test_simulate_writes_timeseries_metrics_and_figure(tmp_path: Path) -> None:
+def test_simulate_writes_timeseries_and_metrics_and_no_figure_unless_asked(tmp_path: Path) -> None:
     out = tmp_path / "one"
     assert main(["simulate", *SIMULATE, "--out", str(out), "--quiet"]) == EXIT_OK
     series = pd.read_csv(out / "timeseries.csv")
@@ -123,10 +123,12 @@ def test_simulate_writes_timeseries_metrics_and_figure(tmp_path: Path) -> None:
     assert metrics["sum_std_N"] == pytest.approx(
         metrics["front"]["std_N"] + metrics["rear"]["std_N"], rel=1e-12
     )
-    assert sorted(p.name for p in out.glob("contact_force.*")) == ["contact_force.png"]
+    assert sorted(p.name for p in out.glob("contact_force.*")) == []  # --figure none default
 
 
-@pytest.mark.parametrize(("choice", "files"), [("both", ["png", "svg"]), ("none", [])])
+@pytest.mark.parametrize(
+    ("choice", "files"), [("png", ["png"]), ("both", ["png", "svg"]), ("none", [])]
+)
 def test_simulate_figure_choice(tmp_path: Path, choice: str, files: list[str]) -> None:
     out = tmp_path / choice
     assert main(["simulate", *SIMULATE, "--figure", choice, "--out", str(out), "-q"]) == EXIT_OK

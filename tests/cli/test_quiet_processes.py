@@ -12,8 +12,18 @@ from pathlib import Path
 
 RUN = {"speed_kmh": 220.0, "n_spans": 3, "eval_spans": [1, 2], "time_step_s": 1e-3}
 
-#: Modules of the study-file machinery that ``simulate`` has no use for.
-NOT_FOR_SIMULATE = ("panto_doe.study.pipeline", "panto_doe.study.loading", "pydantic")
+#: Modules of the study-file machinery that ``simulate`` has no use for, and the libraries
+#: it writes and evaluates a run without (each 0.35-0.5 s CPU to import, more than the
+#: command's whole fixed-cost target of 0.5 s: benchmarks/bench_command.py).
+NOT_FOR_SIMULATE = (
+    "panto_doe.study.pipeline",
+    "panto_doe.study.loading",
+    "pydantic",
+    "pandas",
+    "scipy.optimize",
+    "scipy.sparse",
+    "matplotlib",
+)
 
 SIMULATE = f"""
 import sys

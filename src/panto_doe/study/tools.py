@@ -1,7 +1,7 @@
 """Single-run and table tools behind ``panto-doe simulate`` and ``analyze``.
 
-``simulate`` runs the model once and writes ``timeseries.csv``, ``metrics.json`` and a
-contact-force figure; ``analyze`` hands over to the DOE analysis.
+``simulate`` runs the model once and writes ``timeseries.csv`` and ``metrics.json``, and
+the contact-force figure when asked; ``analyze`` hands over to the DOE analysis.
 """
 
 from __future__ import annotations
@@ -21,10 +21,14 @@ if TYPE_CHECKING:
 
 TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
-#: ``simulate``'s figure choices → the files written (``contact_force.<format>``). PNG by
-#: default: the SVG holds the same picture and about doubles the cost of writing it (0.15 s
-#: CPU beside the PNG's 0.18 s at 12 spans, measured).
+#: ``simulate``'s figure choices → the files written (``contact_force.<format>``). The SVG
+#: holds the same picture as the PNG and about doubles the cost of writing it (0.15 s CPU
+#: beside the PNG's 0.18 s at 12 spans, measured).
 FIGURE_FORMATS = {"png": ("png",), "svg": ("svg",), "both": ("png", "svg"), "none": ()}
+#: No figure unless asked: drawing it costs more CPU than everything else the command does
+#: besides the simulation (importing matplotlib and pandas and drawing ~12 000 samples,
+#: ~0.9 s against ~0.4 s; benchmarks/bench_command.py), and the data files hold it all.
+DEFAULT_FIGURE = "none"
 
 
 def parse_assignments(assignments: Sequence[str], option: str = "--set") -> dict[str, float]:
@@ -107,9 +111,9 @@ def simulate(
     n_spans: int | None = None,
     eval_spans: Sequence[int] | None = None,
     time_step_s: float | None = None,
-    figure: str = "png",
+    figure: str = DEFAULT_FIGURE,
 ) -> Path:
-    """Run the model once; write ``timeseries.csv``, ``metrics.json`` and the figure.
+    """Run the model once; write ``timeseries.csv``, ``metrics.json`` and the figure asked for.
 
     Parameters
     ----------
@@ -124,7 +128,8 @@ def simulate(
     n_spans, eval_spans, time_step_s : optional
         Run conditions; the model's defaults when None.
     figure : {"png", "svg", "both", "none"}
-        The contact-force figure's formats (:data:`FIGURE_FORMATS`); "none" writes none.
+        The contact-force figure's formats (:data:`FIGURE_FORMATS`); "none" (the default,
+        :data:`DEFAULT_FIGURE`) writes none.
 
     Returns
     -------
@@ -162,7 +167,7 @@ def simulate(
 def write_run(folder: Path, result: SimulationResult) -> None:
     """Write the time series (once, as CSV: :func:`panto_doe.io.timeseries_csv`) and the
     metrics of one run into ``folder``."""
-    atomic_write_text(folder / TIMESERIES_FILE, timeseries_csv(result.timeseries))
+    atomic_write_text(folder / TIMESERIES_FILE, timeseries_csv(result.columns))
     atomic_write_text(folder / METRICS_FILE, json.dumps(result.metrics, indent=2) + "\n")
 
 

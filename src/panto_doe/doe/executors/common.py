@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from panto_doe.doe.executors.child import Outcome
+if TYPE_CHECKING:
+    # a type only: every command imports this module (the CLI catches WorkerSetupError),
+    # and the worker's module (socket, pickle, threading, ...) would cost it ~25 ms CPU
+    from panto_doe.doe.executors.child import Outcome
 
 #: One run handed to a backend: its position in the batch and its inputs.
 Task = tuple[int, dict[str, Any]]
