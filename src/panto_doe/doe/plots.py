@@ -25,7 +25,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from matplotlib import rc_context, rcParams
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -34,7 +33,10 @@ from matplotlib.transforms import Bbox
 
 from panto_doe.io import atomic_write_bytes
 
-if TYPE_CHECKING:  # annotations only: analysis imports this module to write its figures
+if TYPE_CHECKING:  # annotations only: analysis imports this module to write its figures,
+    # and a figure of a single run (panto-doe simulate --figure) needs no pandas (~0.35 s CPU)
+    import pandas as pd
+
     from panto_doe.doe.analysis.anova import AnovaResult
     from panto_doe.doe.analysis.effects import EffectsResult
     from panto_doe.doe.analysis.lenth import LenthResult

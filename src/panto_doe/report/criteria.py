@@ -16,8 +16,12 @@ Commission Regulation (EU) No 1301/2014 (TSI Energy), 4.2.11: σ_max = 0.3 F_m.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 #: EN 50367 AC target: coefficient of v² [N/(km/h)²] and constant [N].
 EN50367_V2_COEFFICIENT_N_PER_KMH2 = 0.00097
@@ -50,6 +54,9 @@ def criteria_table(runs: pd.DataFrame, signal: str = "total") -> pd.DataFrame:
         Columns ``run_id``, ``mean_N``, ``std_N``, ``stat_min_N`` (F_m − 3σ), ``std_ratio``
         (σ / F_m), ``no_contact_loss_risk`` (F_m − 3σ > 0), ``std_within_0.3_mean``.
     """
+    # deferred: pandas costs ~0.35 s CPU; the figures import this module for its limits
+    import pandas as pd
+
     mean = runs[f"{signal}.mean_N"].astype(float)
     std = runs[f"{signal}.std_N"].astype(float)
     stat_min = mean - 3.0 * std

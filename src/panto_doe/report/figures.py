@@ -6,11 +6,11 @@ written atomically; SVGs are made reproducible by a fixed hash salt and no date 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 from matplotlib.figure import Figure
 
 from panto_doe.doe.plots import place_labels, write_files
@@ -19,6 +19,9 @@ from panto_doe.report.criteria import (
     SIGMA_LIMIT_RATIO,
     en50367_target_mean_force_N,
 )
+
+if TYPE_CHECKING:  # annotations only: a single run's figure is drawn without pandas
+    import pandas as pd
 
 PNG_DPI = 110
 FIGURE_SIZE_IN = (7.5, 4.2)
@@ -33,18 +36,20 @@ def save_figure(
 
 
 def contact_force_figure(
-    timeseries: pd.DataFrame,
+    timeseries: Mapping[str, np.ndarray] | pd.DataFrame,
     metrics: dict,
     window_m: tuple[float, float] | None = None,
     filtered: dict[str, object] | None = None,
 ) -> Figure:
     """Contact force of every contact point against position, with F_m and F_m ± 3σ of the
     total (statistics as computed, e.g. after a low-pass), the evaluation window shaded and
-    ``filtered`` series (label → values, e.g. the 0–20 Hz force the statistics use) on top."""
+    ``filtered`` series (label → values, e.g. the 0–20 Hz force the statistics use) on top.
+
+    ``timeseries``: the columns by name (``SimulationResult.columns``) or a DataFrame."""
     figure = Figure(figsize=FIGURE_SIZE_IN, layout="constrained")
     axes = figure.add_subplot()
     position = timeseries["position_m"]
-    for column in timeseries.columns:
+    for column in timeseries:
         if column.startswith("contact_force_") and column != "contact_force_total_N":
             name = column[len("contact_force_") : -len("_N")]
             axes.plot(position, timeseries[column], lw=0.8, label=name.replace("_", " "))

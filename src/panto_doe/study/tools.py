@@ -175,10 +175,10 @@ def write_run_figure(
     folder: Path, result: SimulationResult, window_m: tuple[float, float], formats: Sequence[str]
 ) -> None:
     """Write the contact-force figure of one run (evaluation window ``window_m`` shaded)."""
-    # deferred: the report's figures load matplotlib (~0.4 s CPU), not needed without a figure
+    # deferred: the report's figures load matplotlib (~0.45 s CPU), not needed without one
     from panto_doe.report.figures import contact_force_figure, save_figure
 
-    figure = contact_force_figure(result.timeseries, result.metrics, window_m)
+    figure = contact_force_figure(result.columns, result.metrics, window_m)
     save_figure(figure, folder, "contact_force", formats)
 
 
