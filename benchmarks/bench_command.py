@@ -132,9 +132,11 @@ def measure(argv: list[str], src: str | None = None) -> dict[str, Any]:
         proc = subprocess.run(command, capture_output=True, text=True, env=env)
         wall_s = time.perf_counter() - start
         cpu_s = _children_cpu_s()
-        if proc.returncode != 0:
-            raise SystemExit(f"simulate failed ({proc.returncode}):\n{proc.stderr}")
-        marks = json.loads(report.read_text())["marks"]
+        child_report = json.loads(report.read_text()) if proc.returncode == 0 else {}
+        code = child_report.get("code", proc.returncode)
+        if code != 0:  # the child process ends 0 even when the command returned an error
+            raise SystemExit(f"simulate failed (exit code {code}):\n{proc.stderr}")
+        marks = child_report["marks"]
         sizes = {p.name: p.stat().st_size for p in (Path(folder) / "out").iterdir()}
     result: dict[str, Any] = _stages(marks, cpu_s - cpu_before_s, wall_s)
     result["files"] = sizes
