@@ -260,7 +260,7 @@ def build_parser() -> argparse.ArgumentParser:
         choices=tuple(FIGURE_FORMATS),
         default=DEFAULT_FIGURE,
         help=f"write the contact-force figure as png, svg or both (default {DEFAULT_FIGURE}: "
-        "drawing it costs more CPU than the rest of the command besides the simulation)",
+        "drawing it costs twice the CPU of the rest of the command besides the simulation)",
     )
     simulate.add_argument("--out", required=True, help="output folder")
 

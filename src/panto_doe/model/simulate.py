@@ -75,9 +75,9 @@ class SimulationResult:
 
     @cached_property
     def timeseries(self) -> pd.DataFrame:
-        """The time series as a DataFrame (built on first use: pandas costs ~0.5 s CPU to
-        import, more than ``panto-doe simulate`` needs besides the simulation)."""
-        import pandas as pd  # deferred: ~0.5 s CPU, not needed to write or evaluate a run
+        """The time series as a DataFrame (built on first use: pandas costs ~0.4 s CPU to
+        import, about what ``panto-doe simulate`` costs in all besides the simulation)."""
+        import pandas as pd  # deferred: ~0.4 s CPU, not needed to write or evaluate a run
 
         return pd.DataFrame(self.columns)
 

@@ -25,9 +25,9 @@ METRICS_FILE = "metrics.json"
 #: holds the same picture as the PNG and about doubles the cost of writing it (0.15 s CPU
 #: beside the PNG's 0.18 s at 12 spans, measured).
 FIGURE_FORMATS = {"png": ("png",), "svg": ("svg",), "both": ("png", "svg"), "none": ()}
-#: No figure unless asked: drawing it costs more CPU than everything else the command does
-#: besides the simulation (importing matplotlib and pandas and drawing ~12 000 samples,
-#: ~0.9 s against ~0.4 s; benchmarks/bench_command.py), and the data files hold it all.
+#: No figure unless asked: at 12 spans it costs 0.72 s CPU (importing matplotlib, drawing
+#: ~12 000 samples, writing the PNG), twice everything else the command does besides the
+#: simulation (0.38 s; benchmarks/bench_command.py), and the data files hold it all.
 DEFAULT_FIGURE = "none"
 
 
