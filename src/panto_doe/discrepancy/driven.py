@@ -68,6 +68,7 @@ Needs a restoring force (or the position wanders with any force error).
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
@@ -170,6 +171,15 @@ SCALE_RATIO = 30.0
 #: A record is coarse below this many samples per period (99 % bandwidth): inverse dynamics
 #: is flagged as biased (of the motion), output_error reconstructs the force band-limited.
 MIN_SAMPLES_PER_PERIOD = 20.0
+#: Output error: the force's noise is estimated from the periodogram ordinates this many
+#: bins above its 99 % bandwidth (:func:`noise_std_above_band`; Hann leakage of a line
+#: there −80 dB) — when there are at least MIN_NOISE_ORDINATES of them (the median of 32
+#: exponential ordinates is within ±30 % of ln 2 × their mean at 90 %).
+ABOVE_BAND_BINS = 16
+MIN_NOISE_ORDINATES = 32
+#: Seed of the force-noise realisation whose response the plausibility check allows
+#: (fixed: a record's verdict does not depend on the run).
+INPUT_NOISE_SEED = 0
 
 
 @dataclass(frozen=True)
@@ -588,14 +598,39 @@ class InverseDynamics:
         }
 
 
-def samples_per_period(x: np.ndarray, dt: float) -> float:
-    """Samples per period at the frequency below which 99 % of the motion's power lies."""
+def bandwidth_Hz(x: np.ndarray, dt: float) -> float:
+    """The frequency below which 99 % of a record's power (less its mean) lies."""
     x = np.asarray(x, float) - np.mean(x)
     p = np.abs(np.fft.rfft(x)) ** 2
     f = np.fft.rfftfreq(x.size, dt)
     cum = np.cumsum(p[1:]) / max(np.sum(p[1:]), 1e-300)
-    f99 = f[1:][min(int(np.searchsorted(cum, 0.99)), cum.size - 1)]
-    return float(1.0 / (max(f99, 1e-12) * dt))
+    return float(f[1:][min(int(np.searchsorted(cum, 0.99)), cum.size - 1)])
+
+
+def samples_per_period(x: np.ndarray, dt: float) -> float:
+    """Samples per period at the frequency below which 99 % of the motion's power lies."""
+    return float(1.0 / (max(bandwidth_Hz(x, dt), 1e-12) * dt))
+
+
+def noise_std_above_band(u: np.ndarray, dt: float) -> float | None:
+    """White-noise level of a band-limited record from its spectrum above the band, or
+    None when too little of the spectrum lies there.
+
+    Hann-windowed periodogram; the ordinates more than :data:`ABOVE_BAND_BINS` bins above
+    the 99 % bandwidth (:func:`bandwidth_Hz`) and below the Nyquist frequency are noise
+    alone (the window's leakage of a line is below −80 dB there); their median is ln 2
+    times their mean σ² Σw² (exponential ordinates; the median ignores a stray line).
+    Fourth differences (:func:`fitting.noise_std`) cannot be used on a coarse record: at
+    3 samples per period of the band edge they pass the signal nearly as much as the noise.
+    """
+    u = np.asarray(u, float)
+    w = np.hanning(u.size)
+    power = np.abs(np.fft.rfft(w * (u - np.mean(u)))) ** 2
+    first = int(np.ceil(bandwidth_Hz(u, dt) * u.size * dt)) + ABOVE_BAND_BINS
+    above = power[first:-1]
+    if above.size < MIN_NOISE_ORDINATES:
+        return None
+    return float(np.sqrt(np.median(above) / np.log(2.0) / np.sum(w**2)))
 
 
 # --------------------------------------------------------------------------- output error
@@ -921,12 +956,15 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     u_fine = resample.upsample(u, setup.substeps, setup.interpolation)
     tau_fine = resample.upsample(tau, setup.substeps, "linear")
 
-    def predict(values: dict[str, float]) -> np.ndarray:
-        drive = u_fine - values["force_bias_N"] - values["force_drift_N"] * tau_fine
+    def driven_by(values: dict[str, float], force_fine: np.ndarray) -> np.ndarray:
+        drive = force_fine - values["force_bias_N"] - values["force_drift_N"] * tau_fine
         x_init, v_init = (values[name] for name in INITIAL_STATE)
         return simulate_substeps(
             values, drive, dt, x_init, v_init, setup.substeps, span, setup.v_reg, inv.smoothing
         )
+
+    def predict(values: dict[str, float]) -> np.ndarray:
+        return driven_by(values, u_fine)
 
     problem = Problem(
         kind=KIND,
@@ -940,7 +978,35 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
         sigma=np.array([inv.sigma_x]),
         measured_input=True,
     )
+    problem.input_noise = _input_noise(problem, u, dt, setup, u_fine, driven_by)
     return problem, setup
+
+
+def _input_noise(
+    problem: Problem,
+    u: np.ndarray,
+    dt: float,
+    setup: DrivenSetup,
+    u_fine: np.ndarray,
+    driven_by: Callable[[dict[str, float], np.ndarray], np.ndarray],
+) -> Callable[[dict[str, float]], tuple[np.ndarray, np.ndarray]] | None:
+    """``Problem.input_noise`` of an output_error problem: a realisation of the force's
+    noise at its level estimated above the force's band (:func:`noise_std_above_band`),
+    reconstructed between samples as the force ``u_fine`` is, and the model's response to
+    it (through the measurement chain, which is linear); None when the level cannot be
+    estimated."""
+    sigma_u = noise_std_above_band(u, dt)
+    if sigma_u is None:
+        return None
+    du = np.random.default_rng(INPUT_NOISE_SEED).normal(0.0, sigma_u, u.size)
+    noisy = u_fine + resample.upsample(du, setup.substeps, setup.interpolation)
+
+    def response(values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        own, chain = measurement.split({**problem.base, **values})
+        dy = driven_by(own, noisy) - driven_by(own, u_fine)
+        return du, measurement.apply_chain(chain, problem.t, dy, problem.channel)
+
+    return response
 
 
 def sensor_specs(exp: DrivenExperiment, scales) -> tuple[ParamSpec, ...]:

@@ -48,7 +48,11 @@ class Problem:
     descent on this problem, so every reported fit is of the accurate prediction.
     ``measured_input`` is True when the model is driven by a measured, noisy input (the
     driven kind's output_error): the input's noise then passes through the model's dynamics
-    and leaves a residual peaked at the resonance, whatever the model.
+    and leaves a residual peaked at the resonance, whatever the model. ``input_noise``
+    (None: unknown) returns, for fitted values, a realisation δu of the measured input's
+    noise at its estimated level (at every sample) and the model's response δy to it: the
+    plausibility check allows the peak that response is expected to leave
+    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`).
     """
 
     kind: str
@@ -65,6 +69,7 @@ class Problem:
     record_time: np.ndarray | None = None
     coarse: Problem | None = None
     measured_input: bool = False
+    input_noise: Callable[[dict[str, float]], tuple[np.ndarray, np.ndarray]] | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:

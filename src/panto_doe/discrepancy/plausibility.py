@@ -31,7 +31,17 @@ Rules, each with its reason:
   80 % rule) at the dominant frequency: the candidate objects when it leaves more than
   ``max_left`` of the base model's residual there (the peak's excess band power over the
   neighbourhood against the base residual's band power, compared as amplitudes) — the
-  closure then happened elsewhere.
+  closure then happened elsewhere. Where the model is driven by a measured input
+  (output_error) the input's noise passes through the model and peaks at the resonance
+  whatever the model: at 50 Hz on the driven generator's records it kept 23–87 % of the
+  base residual there with the hidden effect fitted to its true value. The peak the input
+  noise is expected to put there is then allowed (``input_response``): the model's
+  response δy to a realisation δu of the input's noise at its estimated level gives the
+  expected band power ``E_band = mean_band|δY|² · n·mean(δu²) / mean_band|δU|²`` (the
+  realisation's own band power divided out: for a linear model it is ``n σ_u² |H|²``
+  averaged over the band, whatever the draw) and likewise ``E_near``; the reference of the
+  band becomes the neighbourhood level plus ``E_band − E_near``, and only an excess beyond
+  it objects.
 """
 
 from __future__ import annotations
@@ -117,23 +127,56 @@ def mechanism_checks(
     return check
 
 
-def _peak(t: np.ndarray, residual: np.ndarray, f0: float) -> tuple[float, float, float, float]:
-    """(band/neighbourhood power ratio, its F threshold, excess band power, band power) of a
-    residual at f0; (0, inf, 0, 0) when the record is too short to tell."""
-    r = np.asarray(residual, float) - np.mean(residual)
-    if r.size < 16 or not np.any(r):
-        return 0.0, np.inf, 0.0, 0.0
-    power = np.abs(np.fft.rfft(r)) ** 2
-    freqs = np.fft.rfftfreq(r.size, float(np.median(np.diff(t))))
+def _bands(t: np.ndarray, size: int, f0: float) -> tuple[np.ndarray, np.ndarray] | None:
+    """(band, neighbourhood) masks of the rfft frequencies of ``size`` samples at f0, or
+    None when the neighbourhood has fewer than two ordinates."""
+    freqs = np.fft.rfftfreq(size, float(np.median(np.diff(t))))
     half = max(BAND_SHARE * f0, 1.5 * freqs[1])
     band = np.abs(freqs - f0) <= half
     near = (freqs >= 0.5 * f0) & (freqs <= 2.0 * f0) & ~band & (freqs > 0)
-    b, n_ref = int(band.sum()), int(near.sum())
-    if n_ref < 2:
+    return (band, near) if int(near.sum()) >= 2 else None
+
+
+def _power(signal: np.ndarray) -> np.ndarray:
+    """Periodogram ordinates |rfft|² of a signal less its mean."""
+    s = np.asarray(signal, float)
+    return np.abs(np.fft.rfft(s - np.mean(s))) ** 2
+
+
+def input_noise_peak(
+    t: np.ndarray, input_response: tuple[np.ndarray, np.ndarray], f0: float
+) -> float:
+    """Expected band power at f0 over the neighbourhood's of the response to input noise,
+    ``E_band − E_near`` (module docstring), from ``(δu, δy)``: a realisation of the input's
+    noise at every sample and the model's response to it."""
+    du, dy = (np.asarray(a, float) for a in input_response)
+    masks = _bands(t, du.size, f0)
+    if masks is None or not np.any(du):
+        return 0.0
+    pu, py = _power(du), _power(dy)
+    nominal = du.size * float(np.mean((du - du.mean()) ** 2))
+    band, near = masks
+    e_band = float(np.mean(py[band])) * nominal / max(float(np.mean(pu[band])), 1e-300)
+    e_near = float(np.mean(py[near])) * nominal / max(float(np.mean(pu[near])), 1e-300)
+    return e_band - e_near
+
+
+def _peak(
+    t: np.ndarray, residual: np.ndarray, f0: float, allowed: float = 0.0
+) -> tuple[float, float, float, float]:
+    """(band over reference power ratio, its F threshold, excess band power, band power) of
+    a residual at f0 — the reference is the neighbourhood's mean plus ``allowed`` (the
+    input noise's expected peak); (0, inf, 0, 0) when the record is too short to tell."""
+    r = np.asarray(residual, float)
+    masks = _bands(t, r.size, f0) if r.size >= 16 and np.any(r - np.mean(r)) else None
+    if masks is None:
         return 0.0, np.inf, 0.0, 0.0
-    in_band, around = float(np.mean(power[band])), max(float(np.mean(power[near])), 1e-300)
-    threshold = float(f_dist.ppf(1.0 - WHITE_ALPHA, 2 * b, 2 * n_ref))
-    return in_band / around, threshold, max(in_band - around, 0.0), in_band
+    band, near = masks
+    power = _power(r)
+    in_band = float(np.mean(power[band]))
+    reference = max(float(np.mean(power[near])) + max(allowed, 0.0), 1e-300)
+    threshold = float(f_dist.ppf(1.0 - WHITE_ALPHA, 2 * int(band.sum()), 2 * int(near.sum())))
+    return in_band / reference, threshold, max(in_band - reference, 0.0), in_band
 
 
 def structure_at_dominant_frequency(
@@ -142,16 +185,20 @@ def structure_at_dominant_frequency(
     measured: np.ndarray,
     base_residual: np.ndarray | None = None,
     max_left: float = 0.2,
+    input_response: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> str:
     """Why a residual keeps structure at the measured record's dominant frequency, or "".
 
     With ``base_residual`` (the base model's), a significant peak objects only when its
     excess amplitude is more than ``max_left`` of the base residual's amplitude there.
+    With ``input_response`` (``(δu, δy)``, :func:`input_noise_peak`) the peak the measured
+    input's noise is expected to leave there is allowed.
     """
     f0 = dominant_frequency_Hz(t, measured)
     if f0 <= 0.0:
         return ""
-    ratio, threshold, excess, _ = _peak(t, residual, f0)
+    allowed = input_noise_peak(t, input_response, f0) if input_response is not None else 0.0
+    ratio, threshold, excess, _ = _peak(t, residual, f0, allowed)
     if ratio <= threshold:
         return ""
     left = ""
@@ -161,8 +208,11 @@ def structure_at_dominant_frequency(
         if share <= max_left:
             return ""
         left = f", {share:.0%} of the base model's residual there (at most {max_left:.0%})"
+    reference = "that of the neighbouring octave"
+    if input_response is not None:
+        reference += " plus the peak the input's noise is expected to leave there"
     return (
         f"the residual is not white at the dominant frequency {f0:.4g} Hz: its power there is "
-        f"{ratio:.3g} × that of the neighbouring octave (threshold {threshold:.3g}, false "
+        f"{ratio:.3g} × {reference} (threshold {threshold:.3g}, false "
         f"alarm {WHITE_ALPHA:g} without a peak){left}"
     )

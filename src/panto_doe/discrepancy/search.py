@@ -535,6 +535,7 @@ def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> Sear
             problem.y,
             base_residual=null.residual,
             max_left=1.0 - MIN_SYSTEMATIC_CLOSURE,
+            input_response=problem.input_noise(best.result.values) if problem.input_noise else None,
         )
         if why:
             verdict = "unexplained"
