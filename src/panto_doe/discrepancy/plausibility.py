@@ -41,7 +41,8 @@ Rules, each with its reason:
   realisation's own band power divided out: for a linear model it is ``n σ_u² |H|²``
   averaged over the band, whatever the draw) and likewise ``E_near``; the reference of the
   band becomes the neighbourhood level plus ``E_band − E_near``, and only an excess beyond
-  it objects.
+  it objects (the F threshold is then conservative: part of the reference is computed, not
+  estimated from ordinates).
 """
 
 from __future__ import annotations
