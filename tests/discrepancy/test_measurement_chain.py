@@ -9,12 +9,13 @@ import yaml
 
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.effects import LIBRARY, category
-from panto_doe.discrepancy.fitting import evaluate
+from panto_doe.discrepancy.fitting import evaluate, fit
 from panto_doe.discrepancy.measurement import (
     DELAY,
     GAIN,
     LOWPASS,
     LOWPASS2,
+    LOWPASS2_DAMPING,
     apply_chain,
     measurement_effects,
 )
@@ -22,9 +23,15 @@ from panto_doe.discrepancy.plausibility import (
     mechanism_checks,
     structure_at_dominant_frequency,
 )
-from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, experiment_blocks, record
+from panto_doe.discrepancy.rig_generator import (
+    Sensor,
+    TrueRig,
+    experiment_blocks,
+    natural_frequency_Hz,
+    record,
+)
 from panto_doe.discrepancy.rig_problem import rig_problem
-from panto_doe.discrepancy.search import _structured_gap, noise_resolution, systematic
+from panto_doe.discrepancy.search import _starts, _structured_gap, noise_resolution, systematic
 from panto_doe.discrepancy.synthetic import Scenario, write_experiment
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.errors import InputError
@@ -138,6 +145,27 @@ def test_sensor_lowpass_from_the_independent_generator_is_named_the_sensor(tmp_p
     assert outcome.chosen.category == "measurement"
     tau = outcome.chosen.result.values[LOWPASS]
     assert 1 / (2 * np.pi * tau) == pytest.approx(corner, rel=0.02)
+
+
+@pytest.mark.parametrize("damping_ratio", [0.55, 0.95])
+def test_sensor_lowpass2_fits_its_damping_ratio(tmp_path, damping_ratio):
+    """A free decay from the independent generator seen through its own second-order sensor
+    (corner at the rig's natural frequency, ζ off the Butterworth 1/√2 either way): the
+    effect's fit, from its declared starts, recovers ζ within 0.02 — a tenth of the gap
+    between the nearest common designs (Butterworth 0.707, Bessel 0.866), so the fitted
+    value tells them apart — and the corner within 2 % (as the first-order test)."""
+    corner = natural_frequency_Hz(TrueRig())
+    sensor = Sensor("lag2", corner_Hz=corner, damping_ratio=damping_ratio)
+    t, y = record(TrueRig(), sensor, np.random.default_rng(5))
+    declared = {"bias_fraction": 0.005, "drift_fraction": 0.005}
+    problem = rig_problem(load_experiment(_experiment(tmp_path, y, t, sensor=declared)))
+    (eff,) = (
+        e for e in measurement_effects(("free_decay",), 1 / corner) if e.name == "sensor_lowpass2"
+    )
+    specs = list(eff.params)
+    res = fit(problem, specs, _starts(specs, list(eff.seeds), problem.base))
+    assert res.values[LOWPASS2_DAMPING] == pytest.approx(damping_ratio, abs=0.02)
+    assert 1 / (2 * np.pi * res.values[LOWPASS2]) == pytest.approx(corner, rel=0.02)
 
 
 def test_a_peak_the_candidate_has_mostly_closed_is_no_objection():

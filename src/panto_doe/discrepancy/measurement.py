@@ -8,9 +8,14 @@ every kind (rig, driven, line test) has them:
   negative: the compared channel then leads — the *other* sensor of the record (the
   imposed displacement, the driving force) lags, or the record's time origin is late.
 - ``sensor_lowpass``: a first-order low-pass ``1 / (1 + τ s)``, corner ``1 / (2π τ)``.
-- ``sensor_lowpass2``: a second-order Butterworth low-pass ``ω² / (s² + √2 ω s + ω²)``,
-  ω = 1/τ, corner ``1 / (2π τ)``; the damping ratio 1/√2 is fixed (the common
-  anti-aliasing design) so that the effect has one parameter, like the first-order one.
+- ``sensor_lowpass2``: a second-order low-pass ``ω² / (s² + 2ζ ω s + ω²)``, ω = 1/τ,
+  corner (natural frequency) ``1 / (2π τ)``, with its damping ratio ζ fitted: a sensor's
+  second-order chain is not always a Butterworth filter (ζ = 1/√2) — a Bessel design has
+  ζ = √3/2, a critically damped one 1, an oil-damped seismic pick-up about 0.6–0.7, a
+  Chebyshev design with 1 dB ripple about 0.52. Physical range 0.5–1.0 (that span); fit
+  bounds 0.2–2.0, wider, so that the fit is not pinned at the physical range's edge (a
+  value outside it is reported, not clipped). Starts: 0.5, 1/√2 and 1 at each time
+  constant's start. Without the parameter the filter is a Butterworth one.
 - ``sensor_gain``: a calibration (gain) error g, ``y = g ŷ``.
 
 The low-pass filters model the compared channel's own sensor: the displacement of a free
@@ -31,10 +36,17 @@ from panto_doe.discrepancy.effects import MEASUREMENT, Effect, ParamSpec
 DELAY = "sensor_delay_s"
 LOWPASS = "sensor_lowpass_time_constant_s"
 LOWPASS2 = "sensor_lowpass2_time_constant_s"
+LOWPASS2_DAMPING = "sensor_lowpass2_damping_ratio"
+#: ζ of the second-order low-pass where it is not fitted (Butterworth: maximally flat).
+BUTTERWORTH_DAMPING_RATIO = 1.0 / np.sqrt(2.0)
 GAIN = "sensor_gain"
 #: Parameter names of the measurement chain (never passed to a kind's simulator).
-NAMES = (DELAY, LOWPASS, LOWPASS2, GAIN)
+NAMES = (DELAY, LOWPASS, LOWPASS2, LOWPASS2_DAMPING, GAIN)
 _SOURCE = "assumed: bounds from the record's dominant period T"
+_DAMPING_SOURCE = (
+    "second-order filter designs: Chebyshev 1 dB ripple ζ ≈ 0.52, Butterworth 1/√2, "
+    "Bessel √3/2, critical damping 1 (module docstring)"
+)
 
 
 def measurement_effects(kinds: tuple[str, ...], period_s: float) -> tuple[Effect, ...]:
@@ -42,31 +54,50 @@ def measurement_effects(kinds: tuple[str, ...], period_s: float) -> tuple[Effect
     p = max(float(period_s), 1e-9)
     lag = (0.02, 0.05, 0.1, 0.2, 0.4, 0.8)
 
-    def effect(name, spec, seeds, description):
-        return Effect(name, kinds, (spec,), description, MEASUREMENT, seeds=seeds)
+    def effect(name, specs, seeds, description):
+        return Effect(name, kinds, specs, description, MEASUREMENT, seeds=seeds)
 
     return (
         effect(
             "sensor_delay",
-            ParamSpec(DELAY, -0.5 * p, 0.5 * p, 0.02 * p, (-0.5 * p, 0.5 * p), _SOURCE),
+            (ParamSpec(DELAY, -0.5 * p, 0.5 * p, 0.02 * p, (-0.5 * p, 0.5 * p), _SOURCE),),
             tuple({DELAY: s * f * p} for f in (0.01, 0.03, 0.1, 0.25) for s in (1.0, -1.0)),
             "pure delay of the measured channel",
         ),
         effect(
             "sensor_lowpass",
-            ParamSpec(LOWPASS, 0.0, 2.0 * p, 0.05 * p, (0.0, 2.0 * p), _SOURCE),
+            (ParamSpec(LOWPASS, 0.0, 2.0 * p, 0.05 * p, (0.0, 2.0 * p), _SOURCE),),
             tuple({LOWPASS: f * p} for f in lag),
             "first-order low-pass of the sensor (fitted corner)",
         ),
         effect(
             "sensor_lowpass2",
-            ParamSpec(LOWPASS2, 0.0, 2.0 * p, 0.05 * p, (0.0, 2.0 * p), _SOURCE),
-            tuple({LOWPASS2: f * p} for f in lag),
-            "second-order (Butterworth) low-pass of the sensor (fitted corner)",
+            (
+                ParamSpec(LOWPASS2, 0.0, 2.0 * p, 0.05 * p, (0.0, 2.0 * p), _SOURCE),
+                ParamSpec(
+                    LOWPASS2_DAMPING,
+                    0.2,
+                    2.0,
+                    BUTTERWORTH_DAMPING_RATIO,
+                    (0.5, 1.0),
+                    _DAMPING_SOURCE,
+                    BUTTERWORTH_DAMPING_RATIO,
+                ),
+            ),
+            tuple(
+                {LOWPASS2: f * p, LOWPASS2_DAMPING: z}
+                for f in lag
+                for z in (0.5, BUTTERWORTH_DAMPING_RATIO, 1.0)
+            ),
+            "second-order low-pass of the sensor (fitted corner and damping ratio)",
         ),
         effect(
             "sensor_gain",
-            ParamSpec(GAIN, 0.5, 2.0, 0.1, (0.9, 1.1), "assumed: a calibration within ×/÷ 2", 1.0),
+            (
+                ParamSpec(
+                    GAIN, 0.5, 2.0, 0.1, (0.9, 1.1), "assumed: a calibration within ×/÷ 2", 1.0
+                ),
+            ),
             tuple({GAIN: g} for g in (0.8, 0.95, 1.05, 1.25)),
             "gain (calibration) error of the sensor",
         ),
@@ -78,12 +109,9 @@ def corner_Hz(time_constant_s: float) -> float:
     return float(np.inf) if time_constant_s <= 0 else 1.0 / (2.0 * np.pi * time_constant_s)
 
 
-def _lowpass(y: np.ndarray, dt: float, tau: float, order: int) -> np.ndarray:
-    if order == 1:
-        num, den = [1.0], [tau, 1.0]
-    else:
-        num, den = [1.0], [tau * tau, np.sqrt(2.0) * tau, 1.0]
-    b, a, _ = cont2discrete((num, den), dt, method="foh")
+def _lowpass(y: np.ndarray, dt: float, den: list[float]) -> np.ndarray:
+    """``y`` through the unit-DC-gain low-pass ``1 / den(s)`` (steady state at ``y[0]``)."""
+    b, a, _ = cont2discrete(([1.0], den), dt, method="foh")
     b = np.atleast_1d(np.squeeze(b))
     zi = lfilter_zi(b, a) * y[0]
     return lfilter(b, a, y, zi=zi)[0]
@@ -94,17 +122,22 @@ def apply_chain(
 ) -> np.ndarray:
     """The model output ``y`` as the sensor records it (parameters absent: unchanged)."""
     delay = values.get(DELAY, 0.0)
-    taus = ((values.get(LOWPASS, 0.0), 1), (values.get(LOWPASS2, 0.0), 2))
-    if delay == 0.0 and all(tau <= 0.0 for tau, _ in taus) and GAIN not in values:
+    tau1, tau2 = values.get(LOWPASS, 0.0), values.get(LOWPASS2, 0.0)
+    zeta = values.get(LOWPASS2_DAMPING, BUTTERWORTH_DAMPING_RATIO)
+    dens = [
+        den
+        for tau, den in ((tau1, [tau1, 1.0]), (tau2, [tau2 * tau2, 2.0 * zeta * tau2, 1.0]))
+        if tau > 0.0
+    ]
+    if delay == 0.0 and not dens and GAIN not in values:
         return y
     out = np.array(y, float)
     for c in np.unique(channel):
         idx = np.flatnonzero(channel == c)
         tc, seg = t[idx], out[idx]
         dt = float(np.median(np.diff(tc)))
-        for tau, order in taus:
-            if tau > 0.0:
-                seg = _lowpass(seg, dt, tau, order)
+        for den in dens:
+            seg = _lowpass(seg, dt, den)
         if delay != 0.0:
             seg = np.interp(tc - delay, tc, seg)
         out[idx] = values.get(GAIN, 1.0) * seg

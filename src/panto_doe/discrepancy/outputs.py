@@ -139,11 +139,14 @@ MECHANISM = {
 
 
 def _chain_text(fitted: dict[str, float]) -> str:
-    """A sensor effect's fitted values in words (corner frequency of a low-pass)."""
+    """A sensor effect's fitted values in words (corner frequency and damping ratio of a
+    low-pass)."""
     parts = []
     for name, value in fitted.items():
         if name in (measurement.LOWPASS, measurement.LOWPASS2):
             parts.append(f"corner {measurement.corner_Hz(value):.4g} Hz (τ = {value:.4g} s)")
+        elif name == measurement.LOWPASS2_DAMPING:
+            parts.append(f"damping ratio {value:.4g}")
         elif name == measurement.DELAY:
             parts.append(f"delay {value * 1e3:.4g} ms")
         elif name == measurement.GAIN:
