@@ -155,17 +155,41 @@ def _passes(row: pd.Series) -> bool:
     return not (explained and "+" in str(row["named"]))
 
 
-def score(csv: Path) -> pd.DataFrame:
+def _scored(csv: Path) -> pd.DataFrame:
+    """The records of a CSV with ``pass`` (the cell's criterion) and ``right_name`` (the
+    hidden effect named exactly, alone)."""
     rows = pd.read_csv(csv, keep_default_na=False)
     rows["pass"] = rows.apply(_passes, axis=1)
     rows["right_name"] = rows["named"] == rows["cell"].map(lambda c: CELL_EFFECT.get(c, c))
-    return rows.groupby(["group", "cell"], sort=False).agg(
-        n=("pass", "size"),
-        passed=("pass", "mean"),
-        named_exactly=("right_name", "mean"),
-        explained=("verdict", lambda v: float(np.mean(v == "explained"))),
-        cpu_s_median=("cpu_s", "median"),
+    return rows
+
+
+def score(csv: Path) -> pd.DataFrame:
+    """Per cell: records, share passed (sensor cells: any sensor effect named), share named
+    exactly, share explained, median CPU seconds."""
+    return (
+        _scored(csv)
+        .groupby(["group", "cell"], sort=False)
+        .agg(
+            n=("pass", "size"),
+            passed=("pass", "mean"),
+            named_exactly=("right_name", "mean"),
+            explained=("verdict", lambda v: float(np.mean(v == "explained"))),
+            cpu_s_median=("cpu_s", "median"),
+        )
     )
+
+
+def totals(csv: Path) -> str:
+    """Per group: passed k/n, and (sensor, singles) named exactly k/n — the targets' counts."""
+    lines = []
+    for group, rows in _scored(csv).groupby("group", sort=False):
+        k, n, exact = int(rows["pass"].sum()), len(rows), int(rows["right_name"].sum())
+        text = f"{csv.stem}: {group}: passed {k}/{n} = {k / n:.0%}"
+        if group != "out_of_library":
+            text += f", named exactly {exact}/{n} = {exact / n:.0%}"
+        lines.append(text)
+    return "\n".join(lines)
 
 
 def main() -> None:
@@ -189,8 +213,10 @@ def main() -> None:
         tables = [score(c).add_prefix(f"{c.stem}:") for c in args.csvs]
         with pd.option_context("display.width", 200, "display.max_columns", 20):
             print(pd.concat(tables, axis=1).round(2).to_string())
+        print("\n".join(totals(c) for c in args.csvs))
         print(
-            "pass = sensor: named a measurement effect (target ≥ 0.9); out_of_library: not "
+            "pass = sensor: named a measurement effect, any of them (target ≥ 0.9; "
+            "named_exactly: the hidden one); out_of_library: not "
             "explained by a physical effect (≥ 0.95); single: no pair named (spurious partner "
             "≤ 0.05, i.e. pass ≥ 0.95)"
         )

@@ -65,6 +65,16 @@ def test_second_order_lowpass_has_unit_dc_gain_and_its_corner():
     assert np.allclose(apply_chain({LOWPASS2: tau}, T, np.full(T.size, 3.0), CHANNEL), 3.0)
 
 
+@pytest.mark.parametrize("tau", [5.7e-24, 1e-300])
+def test_lowpass_at_a_vanishing_time_constant_is_the_identity(tau):
+    """The fit's lower bound τ = 0 is approached (5.7e-24 s: the second-order fit on a
+    generator record with drifting stiffness, where 1/τ² overflowed the filter's
+    discretisation); the output is finite and the input to 1e-9 of its amplitude."""
+    sine = np.sin(2 * np.pi * 5.0 * T)
+    for values in ({LOWPASS: tau}, {LOWPASS2: tau, LOWPASS2_DAMPING: 0.2}):
+        assert np.max(np.abs(apply_chain(values, T, sine, CHANNEL) - sine)) < 1e-9
+
+
 def test_delay_and_gain_act_per_channel():
     y = np.concatenate([T, 2 * T])
     t = np.concatenate([T, T])

@@ -109,9 +109,21 @@ def corner_Hz(time_constant_s: float) -> float:
     return float(np.inf) if time_constant_s <= 0 else 1.0 / (2.0 * np.pi * time_constant_s)
 
 
-def _lowpass(y: np.ndarray, dt: float, den: list[float]) -> np.ndarray:
-    """``y`` through the unit-DC-gain low-pass ``1 / den(s)`` (steady state at ``y[0]``)."""
-    b, a, _ = cont2discrete(([1.0], den), dt, method="foh")
+#: A low-pass whose time constant is below 1/IDENTITY_STEP of the sample step is the identity:
+#: it moves its output by ~1e-7 of the signal's amplitude (a sine of 200 samples a period),
+#: far below any record's noise, and the fit's lower bound τ = 0 would otherwise reach
+#: steps dt/τ whose matrix exponential overflows.
+IDENTITY_STEP = 1e6
+
+
+def _lowpass(y: np.ndarray, step: float, den: list[float]) -> np.ndarray:
+    """``y`` through the unit-DC-gain low-pass ``1 / den(s)`` (steady state at ``y[0]``).
+
+    Time is in units of the filter's time constant τ (``step`` = dt/τ, ``den`` in s τ): the
+    discrete filter is the same, but a τ far below dt no longer puts 1/τ² into the state
+    matrix (which overflowed cont2discrete's matrix exponential).
+    """
+    b, a, _ = cont2discrete(([1.0], den), step, method="foh")
     b = np.atleast_1d(np.squeeze(b))
     zi = lfilter_zi(b, a) * y[0]
     return lfilter(b, a, y, zi=zi)[0]
@@ -122,22 +134,25 @@ def apply_chain(
 ) -> np.ndarray:
     """The model output ``y`` as the sensor records it (parameters absent: unchanged)."""
     delay = values.get(DELAY, 0.0)
-    tau1, tau2 = values.get(LOWPASS, 0.0), values.get(LOWPASS2, 0.0)
     zeta = values.get(LOWPASS2_DAMPING, BUTTERWORTH_DAMPING_RATIO)
-    dens = [
-        den
-        for tau, den in ((tau1, [tau1, 1.0]), (tau2, [tau2 * tau2, 2.0 * zeta * tau2, 1.0]))
+    filters = [
+        (tau, den)
+        for tau, den in (
+            (values.get(LOWPASS, 0.0), [1.0, 1.0]),
+            (values.get(LOWPASS2, 0.0), [1.0, 2.0 * zeta, 1.0]),
+        )
         if tau > 0.0
     ]
-    if delay == 0.0 and not dens and GAIN not in values:
+    if delay == 0.0 and not filters and GAIN not in values:
         return y
     out = np.array(y, float)
     for c in np.unique(channel):
         idx = np.flatnonzero(channel == c)
         tc, seg = t[idx], out[idx]
         dt = float(np.median(np.diff(tc)))
-        for den in dens:
-            seg = _lowpass(seg, dt, den)
+        for tau, den in filters:
+            if dt / tau < IDENTITY_STEP:
+                seg = _lowpass(seg, dt / tau, den)
         if delay != 0.0:
             seg = np.interp(tc - delay, tc, seg)
         out[idx] = values.get(GAIN, 1.0) * seg
