@@ -31,7 +31,7 @@ from __future__ import annotations
 import argparse
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
@@ -79,6 +79,8 @@ LINE_PAIRS = [
 #: mm/s are far below the force noise): expected verdict nothing_missing, a free decay
 #: is the measurement that shows them.
 NOT_IDENTIFIABLE = {"force_displacement": ("viscous_damping", "quadratic_damping")}
+#: Columns that name one case of the table (a row of a --csv file).
+KEY = ("kind", "group", "label", "seed")
 #: Hidden pantograph effects of the FE-line negative controls (line-library names; none).
 FE_HIDDEN = ((), ("head_friction",), ("stiffness",))
 
@@ -136,18 +138,25 @@ def scenarios(kind: str, n_seeds: int) -> list[tuple[str, str, Scenario]]:
 
 
 def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict:
-    """Run one case and judge it against its hidden truth."""
+    """Run one case and judge it against its hidden truth.
+
+    Line tests share the noise-free runs of ``folder/runs`` (synthetic.line_run: records
+    that differ only in their noise seed are simulated once). ``gen_cpu_s`` and ``cpu_s``
+    are the worker's CPU time of generating the record and of analysing it.
+    """
     stem = f"{scenario.kind}_{group}_{label}_{scenario.seed}".replace("+", "_")
+    c0 = time.process_time()
     if scenario.kind == "line_test":
         line = FE_LINE if scenario.fe_line else LUMPED_LINE
         path = write_line_experiment(
-            scenario.effects, scenario.seed, folder, folder, stem, line=line
+            scenario.effects, scenario.seed, folder, folder, stem, line=line, cache=folder / "runs"
         )
     else:
         path = write_experiment(scenario, folder, folder, stem)
     exp = load_experiment(path)
-    t0 = time.time()
+    t0, c1 = time.time(), time.process_time()
     case, outcome = diagnose(exp)
+    cpu_s = time.process_time() - c1
     chosen = outcome.chosen if outcome.verdict == "explained" else None
     named = chosen.name if chosen else None
     gap_after = chosen.gap_after if chosen else outcome.gap_before
@@ -191,6 +200,8 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         "shrink": shrink,
         "raw_shrink": raw_shrink,
         "wall_s": time.time() - t0,
+        "gen_cpu_s": c1 - c0,
+        "cpu_s": cpu_s,
     }
 
 
@@ -229,6 +240,14 @@ def main() -> None:
         help="skip the first K seeds of every label (extend a run that did them)",
     )
     parser.add_argument(
+        "--done",
+        nargs="+",
+        type=Path,
+        default=(),
+        help="skip the cases that have a row in these earlier --csv files (same kind, group, "
+        "label and seed)",
+    )
+    parser.add_argument(
         "--merge",
         nargs="+",
         type=Path,
@@ -242,7 +261,7 @@ def main() -> None:
     args = parser.parse_args()
     if args.merge:
         merged = pd.concat([pd.read_csv(p) for p in args.merge])
-        merged = merged.drop_duplicates(["kind", "group", "label", "seed"], keep="last")
+        merged = merged.drop_duplicates(list(KEY), keep="last")
         print_table(merged)
         return
     rows = []
@@ -261,8 +280,10 @@ def main() -> None:
             if index[c[:2]] >= args.skip_first:
                 ordered.append((index[c[:2]], c))
         cases = [c for _, c in sorted(ordered, key=lambda item: item[0])]
+        done = {tuple(r) for p in args.done for r in pd.read_csv(p)[list(KEY)].to_numpy()}
+        cases = [c for c in cases if (c[2].kind, c[0], c[1], c[2].seed) not in done]
         futures = [pool.submit(score_case, g, label, sc, Path(tmp)) for g, label, sc in cases]
-        for future in futures:
+        for future in as_completed(futures):  # as each finishes, not in submission order
             row = future.result()
             rows.append(row)
             if args.csv:  # after every case, so a long run that stops keeps what it did

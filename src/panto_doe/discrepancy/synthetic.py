@@ -24,8 +24,9 @@ import yaml
 from scipy.signal import lfilter
 
 from panto_doe.discrepancy.effects import effect
+from panto_doe.doe.cache import cache_key
 from panto_doe.io import atomic_write_text
-from panto_doe.model import RunConditions, load_parameter_set, simulate
+from panto_doe.model import Parameters, RunConditions, load_parameter_set, simulate
 from panto_doe.model import rig as exudyn_rig
 from panto_doe.model.rig import SUSPENSION_FIELDS, RigConditions, RigSuspension
 
@@ -205,6 +206,30 @@ LUMPED_LINE = LineSource()
 FE_LINE = LineSource("larsson_drugge_table1_fe", 4)
 
 
+#: Time-series columns a synthetic line test keeps from a run (before the sensor noise).
+LINE_COLUMNS = ("time_s", "position_m", "contact_force_front_N", "contact_force_rear_N")
+
+
+def line_run(params: Parameters, rc: RunConditions, cache: Path | None = None) -> pd.DataFrame:
+    """The :data:`LINE_COLUMNS` of one noise-free run, from ``cache`` when it holds the run.
+
+    The run is deterministic in (parameter values, run conditions) and the generator draws
+    its noise after it, so records that differ only in their noise seed (the FE-line
+    controls without a hidden effect) share one run. The entry is keyed by both
+    (:func:`~panto_doe.doe.cache.cache_key`) and written atomically, so parallel workers
+    may share a cache folder; None runs without one.
+    """
+    if cache is None:
+        return simulate(params, rc).timeseries[list(LINE_COLUMNS)]
+    path = cache / f"{cache_key({'parameters': params.to_dict(), 'run': rc.to_dict()})}.csv"
+    if path.exists():
+        return pd.read_csv(path)
+    table = simulate(params, rc).timeseries[list(LINE_COLUMNS)]
+    cache.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(path, table.to_csv(index=False, float_format="%.17g"))
+    return table
+
+
 def write_line_experiment(
     effects: tuple[str, ...],
     seed: int,
@@ -213,13 +238,15 @@ def write_line_experiment(
     stem: str,
     speeds_kmh: tuple[float, ...] = LINE_SPEEDS_KMH,
     line: LineSource = LUMPED_LINE,
+    cache: Path | None = None,
 ) -> Path:
     """Line test with hidden effects: full model runs (one per speed) plus sensor noise.
 
     Truth: ``line.parameter_set`` with each hidden effect's parameter drawn uniformly in
     its physical range (at least 25 % away from the base value); noise as for the rig
     (white 0.3 %, bias and drift within ±0.5 % of each channel's range). The experiment
-    file declares :data:`LINE_BASE_SET` as the base model whatever the line.
+    file declares :data:`LINE_BASE_SET` as the base model whatever the line. ``cache``:
+    a folder of noise-free runs shared by records (:func:`line_run`).
     """
 
     rng = np.random.default_rng(seed)
@@ -244,7 +271,7 @@ def write_line_experiment(
             eval_spans=tuple(LINE_CONDITIONS["eval_spans"]),
             output_period_s=0.002,
         )
-        ts = simulate(params, rc).timeseries
+        ts = line_run(params, rc, cache)
         table = {"time_s": ts["time_s"].to_numpy(), "position_m": ts["position_m"].to_numpy()}
         t = table["time_s"]
         for strip in ("front", "rear"):
