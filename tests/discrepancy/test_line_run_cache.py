@@ -1,0 +1,30 @@
+"""Records that differ only in their noise seed share one noise-free run
+(synthetic.line_run), so the FE-line controls pay for each line simulation once
+(issue 13). Written by the fectl branch; the coarse-step line fit it was filed with is not
+merged (unmeasured), so only the cache's test is here."""
+
+from __future__ import annotations
+
+from panto_doe.discrepancy import synthetic
+from panto_doe.discrepancy.synthetic import write_line_experiment
+
+
+def test_a_cached_run_gives_the_record_a_fresh_run_gives(tmp_path, monkeypatch):
+    """Same bytes with and without the cache, and a cache hit simulates nothing."""
+    fresh = write_line_experiment((), 4000, tmp_path / "a", tmp_path / "a", "r", (200.0,))
+    cache = tmp_path / "runs"
+    first = write_line_experiment(
+        (), 4000, tmp_path / "b", tmp_path / "b", "r", (200.0,), cache=cache
+    )
+
+    def no_run(*args, **kwargs):
+        raise AssertionError("a cached run was simulated again")
+
+    monkeypatch.setattr(synthetic, "simulate", no_run)
+    again = write_line_experiment(
+        (), 4001, tmp_path / "c", tmp_path / "c", "r", (200.0,), cache=cache
+    )
+    name = "r_200kmh.csv"
+    assert (first.parent / name).read_bytes() == (fresh.parent / name).read_bytes()
+    # another noise seed on the shared run: a different record of the same line
+    assert (again.parent / name).read_bytes() != (fresh.parent / name).read_bytes()
