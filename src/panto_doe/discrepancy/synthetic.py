@@ -219,14 +219,15 @@ def line_run(params: Parameters, rc: RunConditions, cache: Path | None = None) -
     (:func:`~panto_doe.doe.cache.cache_key`) and written atomically, so parallel workers
     may share a cache folder; None runs without one.
     """
-    if cache is None:
-        return simulate(params, rc).timeseries[list(LINE_COLUMNS)]
-    path = cache / f"{cache_key({'parameters': params.to_dict(), 'run': rc.to_dict()})}.csv"
-    if path.exists():
+    key = {"parameters": params.to_dict(), "run": rc.to_dict()}
+    path = None if cache is None else cache / f"{cache_key(key)}.csv"
+    if path is not None and path.exists():
         return pd.read_csv(path)
-    table = simulate(params, rc).timeseries[list(LINE_COLUMNS)]
-    cache.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(path, table.to_csv(index=False, float_format="%.17g"))
+    columns = simulate(params, rc).columns
+    table = pd.DataFrame({name: columns[name] for name in LINE_COLUMNS})
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_text(path, table.to_csv(index=False, float_format="%.17g"))
     return table
 
 
