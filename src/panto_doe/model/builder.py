@@ -108,11 +108,13 @@ class Builder:
             )
         )
 
-    def sensor_body(self, name: str, body: Any) -> None:
+    def sensor_body(self, name: str, body: Any, output: str = "Position") -> None:
+        """Record a body's reference point's ``output`` (Exudyn OutputVariableType: its
+        global position, velocity or acceleration) every output step as sensor ``name``."""
         self.sensors[name] = self.mbs.AddSensor(
             self.ii.SensorBody(
                 bodyNumber=body,
-                outputVariableType=self.exu.OutputVariableType.Position,
+                outputVariableType=getattr(self.exu.OutputVariableType, output),
                 storeInternal=True,
                 writeToFile=False,
             )

@@ -125,6 +125,13 @@ SIDES = ("left", "right")
 REDUCED_PIVOT_HEIGHT_M = 2.0  # locked head of the reduced configuration (height is arbitrary)
 
 
+def strip_acceleration_column(strip: str) -> str:
+    """Time-series column of a strip's vertical acceleration [m/s², z up]: its centre of
+    mass's, the solver's own acceleration (not a difference quotient of the height), so
+    Σ suspension forces − weight − contact force = strip mass × it at every sample."""
+    return f"strip_acceleration_{strip}_m_per_s2"
+
+
 @dataclass(frozen=True)
 class StaticState:
     """Static equilibrium of the pantograph used as initial state (per strip, stagger ignored)."""
@@ -319,6 +326,7 @@ def _add_strip(
             {"top": carrier_origin + local_head, "bottom": position + np.array([0.0, y, 0.0])}
         )
     b.sensor_body(f"{name}_strip_position", strip)
+    b.sensor_body(f"{name}_strip_acceleration", strip, "Acceleration")
     # contact point on the strip surface: u = its absolute height (ground origin → strip point)
     contact_marker = b.relative_coordinate(
         b.ground, strip, np.zeros(3), np.zeros(3), np.array([0, 0, 1.0])
@@ -385,6 +393,8 @@ def _column_reader(prefixes: list[str]) -> ColumnReader:
                     out[f"suspension_force_{key}_N"] = -series(f"{key}_suspension_f")[:, 1]
             for strip in strips:
                 out[f"strip_height_{strip}_m"] = series(f"{strip}_strip_position")[:, 3]
+                acceleration = series(f"{strip}_strip_acceleration")[:, 3]
+                out[strip_acceleration_column(strip)] = acceleration
             if series.has(prefix + "head_position"):
                 out[f"{prefix}head_height_m"] = series(prefix + "head_position")[:, 3]
                 damper = series(prefix + "frame_damper_force_N")[:, 1]
