@@ -10,7 +10,9 @@ both rig kinds. Data come from the Exudyn rig, the workflow fits the fast rig (s
 panto_doe.discrepancy.synthetic). Prints the table; ``--csv`` writes one row per case.
 Line tests (``--kinds line_test``): data from the full Exudyn pantograph model at 200 and
 250 km/h over 3 spans (synthetic.write_line_experiment), the line-test library's effects
-(``--labels`` to choose) and white-noise controls; each case costs a few minutes of CPU.
+and the load cells' inertia (``sensor_inertia``, synthetic.LINE_SENSOR_EFFECTS; a single
+found when named as such) (``--labels`` to choose) and white-noise controls; each case
+costs a few minutes of CPU.
 FE-line negative controls (group ``fe_control``): the same pantograph on the FE catenary
 (synthetic.FE_LINE) with a hidden head-suspension change (``fe_head_friction``,
 ``fe_stiffness``) or none (``fe_none``), analysed with the lumped base model; passed when
@@ -43,6 +45,7 @@ from panto_doe.discrepancy.line_problem import outcome_structure
 from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
     FE_LINE,
+    LINE_SENSOR_EFFECTS,
     LUMPED_LINE,
     OUT_OF_LIBRARY,
     Scenario,
@@ -86,13 +89,13 @@ FE_HIDDEN = ((), ("head_friction",), ("stiffness",))
 
 
 def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
-    """Line tests: every line-library effect × seeds, white-noise controls and pairs."""
+    """Line tests: every line-library effect and line sensor effect × seeds, white-noise
+    controls and pairs."""
     out = []
-    for i, eff in enumerate(effects_for("line_test")):
+    names = [*(eff.name for eff in effects_for("line_test")), *LINE_SENSOR_EFFECTS]
+    for i, name in enumerate(names):
         for s in range(n_seeds):
-            out.append(
-                ("single", eff.name, Scenario("line_test", (eff.name,), seed=3000 + 100 * i + s))
-            )
+            out.append(("single", name, Scenario("line_test", (name,), seed=3000 + 100 * i + s)))
     for s in range(n_seeds):
         out.append(("control", "white", Scenario("line_test", seed=3900 + s)))
     for s in range(n_seeds):

@@ -52,7 +52,10 @@ class Problem:
     (None: unknown) returns, for fitted values, a realisation δu of the measured input's
     noise at its estimated level (at every sample) and the model's response δy to it: the
     plausibility check allows the peak that response is expected to leave
-    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`).
+    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`). ``sensed_mass_kg``
+    (None: no such sensor) is the mass a force record's sensor carries, and
+    ``acceleration(values)`` the model's acceleration of it at every sample: the inputs of
+    the ``sensor_inertia`` effect (:mod:`.measurement`; line tests).
     """
 
     kind: str
@@ -70,6 +73,8 @@ class Problem:
     coarse: Problem | None = None
     measured_input: bool = False
     input_noise: Callable[[dict[str, float]], tuple[np.ndarray, np.ndarray]] | None = None
+    sensed_mass_kg: float | None = None
+    acceleration: Callable[[dict[str, float]], np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -100,7 +105,9 @@ class Problem:
         key = tuple(sorted(own.items()))
         if self._last is None or self._last[0] != key:
             self._last = (key, self.predict(own))
-        return measurement.apply_chain(chain, self.t, self._last[1], self.channel)
+        inertia = measurement.INERTIA in chain and self.acceleration is not None
+        a = self.acceleration(own) if inertia else None
+        return measurement.apply_chain(chain, self.t, self._last[1], self.channel, a)
 
 
 def noise_std(y: np.ndarray) -> float:

@@ -5,6 +5,9 @@ path of :mod:`panto_doe.model` (effects.py). The model is run once per speed und
 experiment's ``conditions`` (default: the spans the record covers, statistics window all
 whole spans after the first, the measured record's sampling); the simulated contact forces
 are aligned to the measured ones by position along the line. Channels: (speed, strip).
+The strips' accelerations of the same runs, aligned the same way, are the input of the
+load cells' inertia effect (``sensor_inertia``, :mod:`.measurement`), whose scale is the
+parameter set's strip mass (a pantograph without strips has no such effect).
 A full-model run costs ≈ 1–2 s per speed (three spans), so each fit must converge in a few
 Gauss–Newton steps: it starts from a fingerprint seed where one exists (aerodynamic uplift:
 the mean-force residual against v², on which the uplift acts one to one, so the seed is
@@ -36,6 +39,7 @@ from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.search import SearchOutcome, noise_resolution, systematic
 from panto_doe.errors import InputError
 from panto_doe.model import RunConditions, load_parameter_set, simulate
+from panto_doe.model.pantograph import strip_acceleration_column
 
 STRIPS = ("front", "rear")
 #: Function evaluations per candidate fit (each = one full-model run per speed); with the
@@ -46,6 +50,8 @@ LINE_MAX_NFEV = 12
 #: far below the naming margin of 10.
 LINE_TOL = 1e-5
 AERO_PATH = "frame.aero_uplift_coefficient_N_per_kmh2"
+#: The mass above a strip's load cells (the sensor_inertia effect's scale): the strip's.
+STRIP_MASS_PATH = "head.strip_mass_kg"
 #: Positions within this fraction of a span of a span boundary count as on it.
 SPAN_TOLERANCE = 0.02
 #: Span harmonics are tested up to this frequency: the 0–20 Hz band of the contact force
@@ -122,25 +128,23 @@ def line_problem(exp: Experiment) -> Problem:
     runs = [run_conditions(exp, i, span) for i in range(len(exp.runs))]
     t, y, ch, positions = _channels(exp, span, runs)
 
+    base = base_params.to_dict()
+    sensed_mass_kg = base.get(STRIP_MASS_PATH)
+
     @lru_cache(maxsize=256)
     def simulate_all(key: tuple[tuple[str, float], ...]) -> np.ndarray:
+        """Rows: the contact forces (and the strips' accelerations) at every sample."""
         params = base_params.with_overrides(dict(key))
-        out = []
+        out: list[list[np.ndarray]] = [[], []] if sensed_mass_kg is not None else [[]]
         for i, rc in enumerate(runs):
-            ts = simulate(params, rc).timeseries
+            columns = simulate(params, rc).columns
             for strip in STRIPS:
-                out.append(
-                    np.interp(
-                        positions[i],
-                        ts["position_m"].to_numpy(),
-                        ts[f"contact_force_{strip}_N"].to_numpy(),
-                    )
-                )
-        return np.concatenate(out)
+                names = (f"contact_force_{strip}_N", strip_acceleration_column(strip))
+                for row, name in zip(out, names, strict=False):
+                    row.append(np.interp(positions[i], columns["position_m"], columns[name]))
+        return np.array([np.concatenate(row) for row in out])
 
-    base = base_params.to_dict()
-
-    def predict(values: dict[str, float]) -> np.ndarray:
+    def run_of(values: dict[str, float]) -> np.ndarray:
         changed = tuple(
             sorted((k, round(float(v), 12)) for k, v in values.items() if v != base.get(k))
         )
@@ -157,11 +161,13 @@ def line_problem(exp: Experiment) -> Problem:
         t=t,
         y=y,
         channel=ch,
-        predict=predict,
+        predict=lambda values: run_of(values)[0],
         bias_fraction=exp.sensor.bias_fraction,
         drift_fraction=exp.sensor.drift_fraction,
         record_range=record_range,
         record_time=record_time,
+        sensed_mass_kg=sensed_mass_kg,
+        acceleration=None if sensed_mass_kg is None else (lambda values: run_of(values)[1]),
     )
 
 

@@ -2,7 +2,8 @@
 
 A record is the mechanism's output seen through its sensor. Four candidates, category
 ``measurement``, act on the model's output of each channel instead of on its force law, so
-every kind (rig, driven, line test) has them:
+every kind (rig, driven, line test) has them, and a fifth where a record's force sensor
+carries a mass the model's acceleration shows (line tests):
 
 - ``sensor_delay``: a pure delay d (``y(t) = ŷ(t − d)``, linear interpolation). It may be
   negative: the compared channel then leads — the *other* sensor of the record (the
@@ -17,6 +18,27 @@ every kind (rig, driven, line test) has them:
   value outside it is reported, not clipped). Starts: 0.5, 1/√2 and 1 at each time
   constant's start. Without the parameter the filter is a Butterworth one.
 - ``sensor_gain``: a calibration (gain) error g, ``y = g ŷ``.
+- ``sensor_inertia``: the load cells' own mass error m (``y = ŷ + m a``), for the contact
+  force of a line test. The contact force of a line test is measured by load cells under
+  each collector strip plus accelerometers on it (EN 50317 practice): the strip's mass m_s
+  above the cells needs force to accelerate, so by Newton's law for that mass the cells read
+  ``F_cells = F_contact + m_s a`` (a the strip's vertical acceleration, z up — the issue's
+  ``F_contact − m a`` with a taken downward), and the record is corrected by subtracting
+  ``m_corr a``. A record left uncorrected, or corrected with a wrong mass, therefore differs
+  from the contact force by ``m a``, m = m_s − m_corr: positive when under-corrected (m_s
+  when not corrected at all), negative when over-corrected. ``a`` is the model's own,
+  noise-free acceleration of the strip's centre of mass (the solver's, not a difference
+  quotient: ``panto_doe.model.pantograph.strip_acceleration_column``), which carries the
+  whole mass whatever the contact point along the strip. Physical range ±m_s of the
+  parameter set in use (``head.strip_mass_kg``; from no correction to one of twice the
+  mass): the cells sit under the strip, so no more than its mass is above them. Fit bounds
+  ±3 m_s, wider, so that the fit is not pinned at the physical range's edge (a value
+  outside it is reported, not clipped); starts ±m_s/4 and ±3m_s/4 (the record is linear in
+  m, so any start converges). Offered only where the problem states the sensed mass and
+  its acceleration (:attr:`~panto_doe.discrepancy.fitting.Problem.sensed_mass_kg`): not
+  for a rig's force–displacement test, whose quasi-static motion (accelerations of mm/s²)
+  gives a mass error far below the force noise, nor for a driven record, whose refitted
+  moving mass already absorbs it.
 
 The low-pass filters model the compared channel's own sensor: the displacement of a free
 decay, the force of a force–displacement test or of inverse dynamics, the position of an
@@ -40,8 +62,9 @@ LOWPASS2_DAMPING = "sensor_lowpass2_damping_ratio"
 #: ζ of the second-order low-pass where it is not fitted (Butterworth: maximally flat).
 BUTTERWORTH_DAMPING_RATIO = 1.0 / np.sqrt(2.0)
 GAIN = "sensor_gain"
+INERTIA = "sensor_inertia_mass_kg"
 #: Parameter names of the measurement chain (never passed to a kind's simulator).
-NAMES = (DELAY, LOWPASS, LOWPASS2, LOWPASS2_DAMPING, GAIN)
+NAMES = (DELAY, LOWPASS, LOWPASS2, LOWPASS2_DAMPING, GAIN, INERTIA)
 _SOURCE = "assumed: bounds from the record's dominant period T"
 _DAMPING_SOURCE = (
     "second-order filter designs: Chebyshev 1 dB ripple ζ ≈ 0.52, Butterworth 1/√2, "
@@ -49,8 +72,29 @@ _DAMPING_SOURCE = (
 )
 
 
-def measurement_effects(kinds: tuple[str, ...], period_s: float) -> tuple[Effect, ...]:
-    """The four sensor effects for a record of dominant period ``period_s``."""
+def inertia_effect(kinds: tuple[str, ...], sensed_mass_kg: float) -> Effect:
+    """``sensor_inertia`` for a force sensor under a mass of ``sensed_mass_kg`` (the
+    module docstring: physical range ±that mass, fit bounds ±3 times it)."""
+    m = float(sensed_mass_kg)
+    source = (
+        f"load cells under the collector strip: at most its mass ({m:g} kg, parameter set's "
+        "head.strip_mass_kg) above them, uncorrected (+) to corrected twice (−)"
+    )
+    return Effect(
+        "sensor_inertia",
+        kinds,
+        (ParamSpec(INERTIA, -3.0 * m, 3.0 * m, 0.25 * m, (-m, m), source),),
+        "inertia of the mass above the force sensor, not (or wrongly) corrected",
+        MEASUREMENT,
+        seeds=tuple({INERTIA: f * m} for f in (0.25, -0.25, 0.75, -0.75)),
+    )
+
+
+def measurement_effects(
+    kinds: tuple[str, ...], period_s: float, sensed_mass_kg: float | None = None
+) -> tuple[Effect, ...]:
+    """The sensor effects for a record of dominant period ``period_s``: four for every
+    record, and ``sensor_inertia`` when the force sensor carries ``sensed_mass_kg``."""
     p = max(float(period_s), 1e-9)
     lag = (0.02, 0.05, 0.1, 0.2, 0.4, 0.8)
 
@@ -101,6 +145,7 @@ def measurement_effects(kinds: tuple[str, ...], period_s: float) -> tuple[Effect
             tuple({GAIN: g} for g in (0.8, 0.95, 1.05, 1.25)),
             "gain (calibration) error of the sensor",
         ),
+        *(() if sensed_mass_kg is None else (inertia_effect(kinds, sensed_mass_kg),)),
     )
 
 
@@ -130,9 +175,23 @@ def _lowpass(y: np.ndarray, step: float, den: list[float]) -> np.ndarray:
 
 
 def apply_chain(
-    values: dict[str, float], t: np.ndarray, y: np.ndarray, channel: np.ndarray
+    values: dict[str, float],
+    t: np.ndarray,
+    y: np.ndarray,
+    channel: np.ndarray,
+    acceleration: np.ndarray | None = None,
 ) -> np.ndarray:
-    """The model output ``y`` as the sensor records it (parameters absent: unchanged)."""
+    """The model output ``y`` as the sensor records it (parameters absent: unchanged).
+
+    ``acceleration`` is the model's acceleration of the sensed mass at every sample (needed
+    by ``sensor_inertia``, which acts first: the mass loads the sensing element, whose
+    signal the filters, the delay and the gain then act on).
+    """
+    mass = values.get(INERTIA, 0.0)
+    if mass != 0.0:
+        if acceleration is None:
+            raise ValueError(f"{INERTIA} needs the model's acceleration of the sensed mass")
+        y = y + mass * acceleration
     delay = values.get(DELAY, 0.0)
     zeta = values.get(LOWPASS2_DAMPING, BUTTERWORTH_DAMPING_RATIO)
     filters = [

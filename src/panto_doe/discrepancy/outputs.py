@@ -151,6 +151,9 @@ def _chain_text(fitted: dict[str, float]) -> str:
             parts.append(f"delay {value * 1e3:.4g} ms")
         elif name == measurement.GAIN:
             parts.append(f"gain {value:.4g}")
+        elif name == measurement.INERTIA:
+            how = "under" if value > 0 else "over"
+            parts.append(f"mass error {value:.4g} kg (the strip's inertia force {how}-corrected)")
     return ", ".join(parts)
 
 

@@ -23,11 +23,14 @@ import pandas as pd
 import yaml
 from scipy.signal import lfilter
 
-from panto_doe.discrepancy.effects import effect
+from panto_doe.discrepancy import measurement
+from panto_doe.discrepancy.effects import LINE, Effect, effect, effects_for
+from panto_doe.discrepancy.line_problem import STRIP_MASS_PATH, STRIPS
 from panto_doe.doe.cache import cache_key
 from panto_doe.io import atomic_write_text
 from panto_doe.model import Parameters, RunConditions, load_parameter_set, simulate
 from panto_doe.model import rig as exudyn_rig
+from panto_doe.model.pantograph import strip_acceleration_column
 from panto_doe.model.rig import SUSPENSION_FIELDS, RigConditions, RigSuspension
 
 #: Base model of the synthetic experiments: seed Table 1 (K, K_B, S, C), P assumed 10 N,
@@ -207,7 +210,21 @@ FE_LINE = LineSource("larsson_drugge_table1_fe", 4)
 
 
 #: Time-series columns a synthetic line test keeps from a run (before the sensor noise).
-LINE_COLUMNS = ("time_s", "position_m", "contact_force_front_N", "contact_force_rear_N")
+LINE_COLUMNS = (
+    "time_s",
+    "position_m",
+    *(f"contact_force_{strip}_N" for strip in STRIPS),
+    *(strip_acceleration_column(strip) for strip in STRIPS),
+)
+#: Measurement-chain effects a synthetic line test can hide besides the line library's.
+LINE_SENSOR_EFFECTS = ("sensor_inertia",)
+
+
+def line_effects(base: Parameters) -> dict[str, Effect]:
+    """The effects a synthetic line test on ``base`` can hide, by name: the line library's
+    and :data:`LINE_SENSOR_EFFECTS` (the load cells' inertia at ``base``'s strip mass)."""
+    sensed = measurement.inertia_effect(LINE, base.to_dict()[STRIP_MASS_PATH])
+    return {e.name: e for e in (*effects_for("line_test"), sensed)}
 
 
 def line_run(params: Parameters, rc: RunConditions, cache: Path | None = None) -> pd.DataFrame:
@@ -244,24 +261,31 @@ def write_line_experiment(
     """Line test with hidden effects: full model runs (one per speed) plus sensor noise.
 
     Truth: ``line.parameter_set`` with each hidden effect's parameter drawn uniformly in
-    its physical range (at least 25 % away from the base value); noise as for the rig
-    (white 0.3 %, bias and drift within ±0.5 % of each channel's range). The experiment
-    file declares :data:`LINE_BASE_SET` as the base model whatever the line. ``cache``:
-    a folder of noise-free runs shared by records (:func:`line_run`).
+    its physical range (at least 25 % away from the base value; from a base value of 0, at
+    least 25 % of the range's largest magnitude); noise as for the rig (white 0.3 %, bias
+    and drift within ±0.5 % of each channel's range). A hidden measurement-chain effect
+    (:func:`line_effects`: the load cells' inertia) acts on the noise-free contact forces,
+    before the noise. The experiment file declares :data:`LINE_BASE_SET` as the base model
+    whatever the line. ``cache``: a folder of noise-free runs shared by records
+    (:func:`line_run`).
     """
 
     rng = np.random.default_rng(seed)
     base = load_parameter_set(line.parameter_set)
     flat = base.to_dict()
+    library = line_effects(base)
     truth: dict[str, float] = {}
     for name in effects:
-        spec = effect(name, "line_test").params[0]
+        spec = library[name].params[0]
+        ref = flat.get(spec.name, spec.off)
+        least = 0.25 * (abs(ref) if ref != 0.0 else max(map(abs, spec.physical)))
         while True:
             value = float(rng.uniform(*spec.physical))
-            if abs(value - flat[spec.name]) >= 0.25 * max(abs(flat[spec.name]), 1e-12):
+            if abs(value - ref) >= least:
                 break
         truth[spec.name] = value
-    params = base.with_overrides(truth)
+    own, chain = measurement.split(truth)
+    params = base.with_overrides(own)
     csv_folder.mkdir(parents=True, exist_ok=True)
     yaml_folder.mkdir(parents=True, exist_ok=True)
     runs, noise_info = [], []
@@ -275,8 +299,14 @@ def write_line_experiment(
         ts = line_run(params, rc, cache)
         table = {"time_s": ts["time_s"].to_numpy(), "position_m": ts["position_m"].to_numpy()}
         t = table["time_s"]
-        for strip in ("front", "rear"):
-            y = ts[f"contact_force_{strip}_N"].to_numpy()
+        for strip in STRIPS:
+            y = measurement.apply_chain(
+                chain,
+                t,
+                ts[f"contact_force_{strip}_N"].to_numpy(),
+                np.zeros(t.size, int),
+                ts[strip_acceleration_column(strip)].to_numpy(),
+            )
             rng_y = np.ptp(y)
             bias = float(rng.uniform(-0.005, 0.005) * rng_y)
             drift = float(rng.uniform(-0.005, 0.005) * rng_y)

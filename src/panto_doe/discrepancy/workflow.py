@@ -193,13 +193,14 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
     """The decision part alone (no files): the case and the search outcome.
 
     Every kind's library is extended by the measurement-chain effects
-    (:mod:`panto_doe.discrepancy.measurement`), scaled by the record's dominant period.
+    (:mod:`panto_doe.discrepancy.measurement`), scaled by the record's dominant period, and
+    by the force sensor's inertia where the problem states the sensed mass (line tests).
     """
     case = _build_case(exp)
     p = case.problem
     first = p.channel == p.channel[0]
     period = 1.0 / max(dominant_frequency_Hz(p.t[first], p.y[first]), 1e-9)
-    library = case.library + measurement_effects((p.kind,), period)
+    library = case.library + measurement_effects((p.kind,), period, p.sensed_mass_kg)
     outcome = search(
         p,
         library,
