@@ -31,6 +31,7 @@ explains it.
 from __future__ import annotations
 
 import argparse
+import json
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -38,6 +39,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import load_experiment
@@ -140,12 +142,25 @@ def scenarios(kind: str, n_seeds: int) -> list[tuple[str, str, Scenario]]:
     return out
 
 
+def _hidden_values(experiment: Path) -> dict[str, float]:
+    """The hidden parameter values of a synthetic record (its ``.truth.yaml``: a line
+    test's ``values``, a rig's ``hidden.values``)."""
+    doc = yaml.safe_load(experiment.with_suffix(".truth.yaml").read_text())
+    return doc["values"] if "values" in doc else doc["hidden"]["values"]
+
+
+def _values_text(values: dict[str, float]) -> str:
+    """Parameter values as a JSON object, six significant digits (a CSV cell)."""
+    return json.dumps({k: float(f"{v:.6g}") for k, v in values.items()})
+
+
 def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict:
     """Run one case and judge it against its hidden truth.
 
     Line tests share the noise-free runs of ``folder/runs`` (synthetic.line_run: records
     that differ only in their noise seed are simulated once). ``gen_cpu_s`` and ``cpu_s``
-    are the worker's CPU time of generating the record and of analysing it.
+    are the worker's CPU time of generating the record and of analysing it; ``fitted`` the
+    best candidate's values, ``truth`` the hidden ones.
     """
     stem = f"{scenario.kind}_{group}_{label}_{scenario.seed}".replace("+", "_")
     c0 = time.process_time()
@@ -195,6 +210,8 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         "ok": ok,
         "best": best.name if best else None,
         "best_delta_bic": best.delta_bic if best else np.nan,
+        "fitted": _values_text(best.result.values) if best else "",
+        "truth": _values_text(_hidden_values(path)),
         "closure": outcome.systematic_closure,
         "span_p": structure.p_value if structure else np.nan,
         "span_share": structure.share if structure else np.nan,
