@@ -166,13 +166,17 @@ def table(rows: list[dict]) -> str:
 def _cases(args: argparse.Namespace) -> list[tuple[str, int, str, float]]:
     """Cases seed-major (every cell's first seed, then the second, ...; controls as many
     seeds as they have, two a round at the defaults), so a run stopped early covers every
-    cell evenly."""
-    effects = args.effects.split(",")
+    cell evenly. A cell's seeds are 5000 + 100 × its place in :data:`EFFECTS` + s, whichever
+    cells ``--effects`` selects (the same records as in the full table)."""
+    effects = [e for e in args.effects.split(",") if e]
+    unknown = sorted(set(effects) - set(EFFECTS))
+    if unknown:
+        raise SystemExit(f"--effects: unknown {', '.join(unknown)}; allowed: {', '.join(EFFECTS)}")
     per_round = max(1, round(args.controls / max(args.seeds, 1)))
     cases = []
     for s in range(max(args.seeds, -(-args.controls // per_round))):
         if s < args.seeds:
-            cases += [(e, 5000 + 100 * i + s, args.method, args.fs) for i, e in enumerate(effects)]
+            cases += [(e, 5000 + 100 * EFFECTS.index(e) + s, args.method, args.fs) for e in effects]
         controls = range(per_round * s, min(per_round * (s + 1), args.controls))
         cases += [("control", 6000 + c, args.method, args.fs) for c in controls]
     return cases

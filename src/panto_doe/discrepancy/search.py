@@ -28,7 +28,10 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    shrink by ≥ 80 % — the success criterion of issue 5 — or the best candidate is not named
    and the verdict is ``unexplained`` (with the fingerprint) — unless what is left is below
    the resolution of the noise estimate itself (:func:`noise_resolution`): a gap that small
-   cannot be called unclosed. When the gap was below that resolution to begin with, the
+   cannot be called unclosed. Where the model is driven by a measured input
+   (output_error), the expected response to the input's noise is no gap a model could
+   close, and the share is measured without it (:func:`_named_closure`). When the gap was
+   below that resolution to begin with, the
    verdict is ``nothing_missing`` unless the candidate closes ≥ 80 % of it and beats every
    candidate of other effects by ΔBIC ≤ −10: its ΔBIC then rests on differences the noise
    estimate cannot tell from noise, and only a signature specific to one effect says which
@@ -303,6 +306,51 @@ def _closure(problem: Problem, null: FitResult, result: FitResult) -> float:
     return 1.0 - systematic(problem, result) / max(systematic(problem, null), 1e-300)
 
 
+def _named_closure(
+    problem: Problem,
+    null: FitResult,
+    best: FitResult,
+    response: tuple[np.ndarray, np.ndarray] | None,
+) -> tuple[float, str]:
+    """(share of the systematic gap the best candidate closes, for rule 5; a note, or "").
+
+    Where the model is driven by a measured input, ``response`` (``Problem.input_noise`` of
+    the candidate's values: a realisation δu of the input's noise and the model's response
+    δy) says what part of every model's residual the input's noise alone leaves: its mean
+    square ``e = mean((δy − mean δy)²)`` (demeaned: a constant the force bias absorbs).
+    Fourth differences do not see it (it lies in the motion's band), so it counts as
+    systematic gap in the null and in the candidate alike, and no model closes it (at
+    500 Hz on the driven generator's preload records it was 99 % of what the true effect,
+    fitted, left). The share is then ``1 − √((B − e)/(N − e))`` of the null's and the
+    candidate's systematic mean squares N and B — the gap a model could close — and the
+    larger of that and the plain share is used: with e ≥ 0 and B ≤ N it is never smaller,
+    so this only relaxes rule 5 for a candidate that has already passed ΔBIC and the
+    held-back check: the verdict can move from ``unexplained`` to ``explained``, never to
+    or from ``nothing_missing`` (controls cannot change). When ``N ≤ e`` there is no gap a
+    model could close and the plain share stands. Realisation scatter of ``e`` and of the
+    record's own noise response (one draw each of a band-limited process) enters B − e in
+    both directions; the few fitted parameters absorb a share ≈ k/n_eff of e, negligible
+    beside the 4 % of N − e the 80 % rule leaves in power.
+    """
+    plain = _closure(problem, null, best)
+    if response is None:
+        return plain, ""
+    dy = np.asarray(response[1], float)
+    e = float(np.mean((dy - np.mean(dy)) ** 2))
+    closable = systematic(problem, null) ** 2 - e
+    if closable <= 0.0:
+        return plain, ""
+    left = max(systematic(problem, best) ** 2 - e, 0.0)
+    closed = max(plain, 1.0 - float(np.sqrt(left / closable)))
+    note = (
+        f"closes {closed:.0%} of the systematic gap a model could close (needs "
+        f"{MIN_SYSTEMATIC_CLOSURE:.0%}; {plain:.0%} of the whole): the expected response to "
+        f"the measured input's noise, RMS {np.sqrt(e) / _noise(problem):.2f} × the white-noise "
+        "level, removed from the base model's and the candidate's"
+    )
+    return closed, note
+
+
 def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: float) -> str:
     """Why a candidate for a gap below the noise-estimate resolution is not named, or "".
 
@@ -517,15 +565,16 @@ def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> Sear
             candidates,
             [f"{best.name} passed ΔBIC but did not predict held-back blocks"],
         )
-    closed = _closure(problem, null, best.result)
     floor = noise_resolution(problem.y.size) * _noise(problem)
     if systematic(problem, null) <= floor:
         # no resolvable gap to begin with: the evidence must also say which effect
-        why = _unresolved_gap_objection(best, ranked, closed)
+        why = _unresolved_gap_objection(best, ranked, _closure(problem, null, best.result))
         if why:
             return _nothing_missing(
                 problem, null, candidates, [f"{best.name} passed ΔBIC but {why}"]
             )
+    response = problem.input_noise(best.result.values) if problem.input_noise else None
+    closed, closure_note = _named_closure(problem, null, best.result, response)
     resolved = systematic(problem, best.result) <= floor
     verdict = "explained" if closed >= MIN_SYSTEMATIC_CLOSURE or resolved else "unexplained"
     if verdict == "explained" and _is_physical(best):
@@ -535,9 +584,11 @@ def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> Sear
             problem.y,
             base_residual=null.residual,
             max_left=1.0 - MIN_SYSTEMATIC_CLOSURE,
-            input_response=problem.input_noise(best.result.values) if problem.input_noise else None,
+            input_response=response,
         )
         if why:
             verdict = "unexplained"
             notes.append(f"{best.name} is not named: {why}")
+    if closure_note:
+        notes.append(f"{best.name} {closure_note}")
     return SearchOutcome(verdict, null, candidates, best, gap_before, float(closed), notes)
