@@ -52,7 +52,8 @@ class Problem:
     (None: unknown) returns, for fitted values, a realisation δu of the measured input's
     noise at its estimated level (at every sample) and the model's response δy to it: the
     plausibility check allows the peak that response is expected to leave
-    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`).
+    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`), and the closure rule does
+    not count its mean square as gap (:func:`panto_doe.discrepancy.search._named_closure`).
     """
 
     kind: str
