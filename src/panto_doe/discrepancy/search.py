@@ -31,8 +31,8 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    cannot be called unclosed. Where the model is driven by a measured input
    (output_error), the expected response to the input's noise is no gap a model could
    close, and the share is measured without it (:func:`_named_closure`). When the gap was
-   below that resolution to begin with, the
-   verdict is ``nothing_missing`` unless the candidate closes ≥ 80 % of it and beats every
+   below that resolution to begin with, the verdict is ``nothing_missing`` unless the
+   candidate closes ≥ 80 % of it (the plain share) and beats every
    candidate of other effects by ΔBIC ≤ −10: its ΔBIC then rests on differences the noise
    estimate cannot tell from noise, and only a signature specific to one effect says which
    (:func:`_unresolved_gap_objection`).
