@@ -385,6 +385,25 @@ def _score_table_case():
     return _script("driven_scores").run_case
 
 
+def test_score_table_cells_keep_their_seeds_when_selected() -> None:
+    """``--effects`` selects cells without renumbering them: the preload cell alone runs the
+    records 5300… of the full table (it ran friction's 5000… before), an unknown cell is
+    refused with the allowed names."""
+    scores = _script("driven_scores")
+    args = scores.argparse.Namespace(
+        effects="preload,end_stop", seeds=2, controls=1, method="output_error", fs=500.0
+    )
+    assert [c[:2] for c in scores._cases(args)] == [
+        ("preload", 5300),
+        ("end_stop", 5400),
+        ("control", 6000),
+        ("preload", 5301),
+        ("end_stop", 5401),
+    ]
+    with pytest.raises(SystemExit, match="unknown preloads; allowed: friction"):
+        scores._cases(scores.argparse.Namespace(**{**vars(args), "effects": "preloads"}))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize(("hidden", "seed"), [("friction", 5000), ("control", 6000)])
 def test_output_error_score_table_cases_at_500_hz(hidden: str, seed: int) -> None:
