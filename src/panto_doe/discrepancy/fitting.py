@@ -52,10 +52,11 @@ class Problem:
     (None: unknown) returns, for fitted values, a realisation δu of the measured input's
     noise at its estimated level (at every sample) and the model's response δy to it: the
     plausibility check allows the peak that response is expected to leave
-    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`). ``sensed_mass_kg``
-    (None: no such sensor) is the mass a force record's sensor carries, and
-    ``acceleration(values)`` the model's acceleration of it at every sample: the inputs of
-    the ``sensor_inertia`` effect (:mod:`.measurement`; line tests).
+    (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`), and the closure rule does
+    not count its mean square as gap (:func:`panto_doe.discrepancy.search._named_closure`).
+    ``sensed_mass_kg`` (None: no such sensor) is the mass a force record's sensor carries,
+    and ``acceleration(values)`` the model's acceleration of it at every sample: the inputs
+    of the ``sensor_inertia`` effect (:mod:`.measurement`; line tests).
     """
 
     kind: str
