@@ -10,7 +10,9 @@ both rig kinds. Data come from the Exudyn rig, the workflow fits the fast rig (s
 panto_doe.discrepancy.synthetic). Prints the table; ``--csv`` writes one row per case.
 Line tests (``--kinds line_test``): data from the full Exudyn pantograph model at 200 and
 250 km/h over 3 spans (synthetic.write_line_experiment), the line-test library's effects
-(``--labels`` to choose) and white-noise controls; each case costs a few minutes of CPU.
+and the load cells' inertia (``sensor_inertia``, synthetic.LINE_SENSOR_EFFECTS; a single
+found when named as such) (``--labels`` to choose) and white-noise controls; each case
+costs a few minutes of CPU.
 FE-line negative controls (group ``fe_control``): the same pantograph on the FE catenary
 (synthetic.FE_LINE) with a hidden head-suspension change (``fe_head_friction``,
 ``fe_stiffness``) or none (``fe_none``), analysed with the lumped base model; passed when
@@ -29,6 +31,7 @@ explains it.
 from __future__ import annotations
 
 import argparse
+import json
 import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -36,6 +39,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import yaml
 
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import load_experiment
@@ -43,6 +47,7 @@ from panto_doe.discrepancy.line_problem import outcome_structure
 from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
     FE_LINE,
+    LINE_SENSOR_EFFECTS,
     LUMPED_LINE,
     OUT_OF_LIBRARY,
     Scenario,
@@ -86,13 +91,13 @@ FE_HIDDEN = ((), ("head_friction",), ("stiffness",))
 
 
 def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
-    """Line tests: every line-library effect × seeds, white-noise controls and pairs."""
+    """Line tests: every line-library effect and line sensor effect × seeds, white-noise
+    controls and pairs."""
     out = []
-    for i, eff in enumerate(effects_for("line_test")):
+    names = [*(eff.name for eff in effects_for("line_test")), *LINE_SENSOR_EFFECTS]
+    for i, name in enumerate(names):
         for s in range(n_seeds):
-            out.append(
-                ("single", eff.name, Scenario("line_test", (eff.name,), seed=3000 + 100 * i + s))
-            )
+            out.append(("single", name, Scenario("line_test", (name,), seed=3000 + 100 * i + s)))
     for s in range(n_seeds):
         out.append(("control", "white", Scenario("line_test", seed=3900 + s)))
     for s in range(n_seeds):
@@ -137,12 +142,25 @@ def scenarios(kind: str, n_seeds: int) -> list[tuple[str, str, Scenario]]:
     return out
 
 
+def _hidden_values(experiment: Path) -> dict[str, float]:
+    """The hidden parameter values of a synthetic record (its ``.truth.yaml``: a line
+    test's ``values``, a rig's ``hidden.values``)."""
+    doc = yaml.safe_load(experiment.with_suffix(".truth.yaml").read_text())
+    return doc["values"] if "values" in doc else doc["hidden"]["values"]
+
+
+def _values_text(values: dict[str, float]) -> str:
+    """Parameter values as a JSON object, six significant digits (a CSV cell)."""
+    return json.dumps({k: float(f"{v:.6g}") for k, v in values.items()})
+
+
 def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict:
     """Run one case and judge it against its hidden truth.
 
     Line tests share the noise-free runs of ``folder/runs`` (synthetic.line_run: records
     that differ only in their noise seed are simulated once). ``gen_cpu_s`` and ``cpu_s``
-    are the worker's CPU time of generating the record and of analysing it.
+    are the worker's CPU time of generating the record and of analysing it; ``fitted`` the
+    best candidate's values, ``truth`` the hidden ones.
     """
     stem = f"{scenario.kind}_{group}_{label}_{scenario.seed}".replace("+", "_")
     c0 = time.process_time()
@@ -192,6 +210,8 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         "ok": ok,
         "best": best.name if best else None,
         "best_delta_bic": best.delta_bic if best else np.nan,
+        "fitted": _values_text(best.result.values) if best else "",
+        "truth": _values_text(_hidden_values(path)),
         "closure": outcome.systematic_closure,
         "span_p": structure.p_value if structure else np.nan,
         "span_share": structure.share if structure else np.nan,

@@ -54,6 +54,9 @@ class Problem:
     plausibility check allows the peak that response is expected to leave
     (:func:`panto_doe.discrepancy.plausibility.input_noise_peak`), and the closure rule does
     not count its mean square as gap (:func:`panto_doe.discrepancy.search._named_closure`).
+    ``sensed_mass_kg`` (None: no such sensor) is the mass a force record's sensor carries,
+    and ``acceleration(values)`` the model's acceleration of it at every sample: the inputs
+    of the ``sensor_inertia`` effect (:mod:`.measurement`; line tests).
     """
 
     kind: str
@@ -71,6 +74,8 @@ class Problem:
     coarse: Problem | None = None
     measured_input: bool = False
     input_noise: Callable[[dict[str, float]], tuple[np.ndarray, np.ndarray]] | None = None
+    sensed_mass_kg: float | None = None
+    acceleration: Callable[[dict[str, float]], np.ndarray] | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -101,7 +106,9 @@ class Problem:
         key = tuple(sorted(own.items()))
         if self._last is None or self._last[0] != key:
             self._last = (key, self.predict(own))
-        return measurement.apply_chain(chain, self.t, self._last[1], self.channel)
+        inertia = measurement.INERTIA in chain and self.acceleration is not None
+        a = self.acceleration(own) if inertia else None
+        return measurement.apply_chain(chain, self.t, self._last[1], self.channel, a)
 
 
 def noise_std(y: np.ndarray) -> float:
