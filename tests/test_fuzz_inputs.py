@@ -12,15 +12,15 @@ loads the experiment. ``tests/study/test_fuzz_studies.py`` fuzzes study files as
 from __future__ import annotations
 
 import contextlib
-import gc
+import dataclasses
 import io
 import math
 import shutil
 import tempfile
-import time
 from pathlib import Path
 from unittest import mock
 
+import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -28,6 +28,8 @@ from hypothesis import strategies as st
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNS_FAILED, main
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.experiment import _TOP_KEYS
+from panto_doe.doe.designs.design import DesignType
+from panto_doe.doe.designs.registry import DESIGN_TYPES
 from panto_doe.model import load_parameter_set
 from panto_doe.model.run import MAX_SPANS, MIN_SPANS, TIME_STEP_RANGE_S
 from panto_doe.model.simulate import SimulationError
@@ -133,13 +135,6 @@ def _points(kind: str, k: int, options: dict) -> float:
     }.get(kind, 0)
 
 
-def _preload_design_libraries() -> None:
-    """Import what the design builders import on first use (scipy.stats, pydoe: ~1 s)."""
-    import pydoe  # noqa: F401
-    from scipy import stats  # noqa: F401
-    from scipy.stats import qmc  # noqa: F401
-
-
 def _size_study(path: Path, k: int, kind: str, options: dict, speeds: list[float]) -> Path:
     """Write a study of the first ``k`` positive factors (±10 %) and this design to ``path``."""
     factors = [
@@ -177,21 +172,29 @@ def _size_study(path: Path, k: int, kind: str, options: dict, speeds: list[float
 )
 def test_study_design_sizes(tmp_path: Path, k, kind, options, speeds) -> None:
     path = _size_study(_fresh(tmp_path) / "size.yaml", k, kind, options, speeds)
-    _preload_design_libraries()
-    # counted, not built: an enumeration of a huge design takes seconds to hours of CPU; the
-    # libraries the designs import lazily are loaded first, so their import is not counted,
-    # nor is a garbage collection of the long-lived test process's heap (CI: 1.0 and 2.4 s
-    # CPU on a first call that took 0.25 s on its re-run)
-    gc.collect()
-    gc.disable()
-    try:
-        start = time.process_time()
+    # counted, not built: an enumeration of a huge design takes seconds to hours of CPU, so a
+    # study over the run limit must be refused before any builder runs — recorded here by
+    # wrapping every builder (not timed: a CPU-time bound flaked under CI's load, 1.04 s)
+    built: list[int] = []
+
+    def recording(design_type: DesignType) -> DesignType:
+        def build(factors, opts, seed):
+            design = design_type.build(factors, opts, seed)
+            built.append(len(design.coded))
+            return design
+
+        return dataclasses.replace(design_type, build=build)
+
+    with pytest.MonkeyPatch.context() as patch:
+        for name, design_type in DESIGN_TYPES.items():
+            if design_type.build is not None:
+                patch.setitem(DESIGN_TYPES, name, recording(design_type))
         code, _ = _cli(["validate", str(path)], (EXIT_OK, EXIT_BAD_INPUT))
-        counted_s = time.process_time() - start
-    finally:
-        gc.enable()
-    assert counted_s < 1.0
-    if _points(kind, k, options) > MAX_RUNS or len(speeds) > 1:
+    assert bool(built) == (code == EXIT_OK)  # a valid study's design is built: the wrapper is live
+    assert all(points <= MAX_RUNS for points in built)
+    if _points(kind, k, options) > MAX_RUNS:
+        assert code == EXIT_BAD_INPUT and not built
+    if len(speeds) > 1:
         assert code == EXIT_BAD_INPUT
 
 

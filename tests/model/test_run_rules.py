@@ -4,9 +4,10 @@
 from __future__ import annotations
 
 import contextlib
+import importlib
 import io
-import time
 from pathlib import Path
+from unittest import mock
 
 import pytest
 
@@ -112,10 +113,14 @@ def test_min_spans_with_its_window():
 )
 def test_simulate_refuses_before_running(tmp_path: Path, options, option):
     err = io.StringIO()
-    start = time.perf_counter()
-    with contextlib.redirect_stderr(err):
+    # refused before any model is built (a build raises here; not timed: wall time flakes)
+    module = importlib.import_module("panto_doe.model.simulate")  # the module, not the name
+    built = AssertionError("a model was built")
+    with (
+        contextlib.redirect_stderr(err),
+        mock.patch.object(module, "build_model", side_effect=built),
+    ):
         code = main(["simulate", "--speed", "220", *options, "--out", str(tmp_path / "o")])
     assert code == EXIT_BAD_INPUT
-    assert time.perf_counter() - start < 1.0
     assert option in err.getvalue() and "Traceback" not in err.getvalue()
     assert not (tmp_path / "o").exists()
