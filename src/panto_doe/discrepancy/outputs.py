@@ -41,14 +41,23 @@ def comparison_figure(curves: list[dict], out: Path) -> Path:
     return atomic_write_bytes(out, _png(fig))
 
 
+def break_at_restarts(t: np.ndarray, *ys: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``t`` and ``ys`` with NaN inserted where time starts again (a record's channels —
+    a line test's speeds and strips — are concatenated): a plot then breaks its line there
+    instead of drawing back across the record."""
+    breaks = np.flatnonzero(np.diff(t) <= 0) + 1
+    return tuple(np.insert(np.asarray(v, float), breaks, np.nan) for v in (t, *ys))
+
+
 def fingerprint_figure(
     t: np.ndarray, base_res: np.ndarray, corr_res: np.ndarray, unit: str, out: Path
 ) -> Path:
     """Residuals before/after against time and their amplitude spectra."""
     fig = Figure(figsize=(8, 6), layout="constrained")
     a1, a2 = fig.subplots(2, 1)
-    a1.plot(t, base_res, lw=0.8, color="tab:red", label="measured − base")
-    a1.plot(t, corr_res, lw=0.8, color="tab:blue", label="measured − corrected")
+    t_plot, base_plot, corr_plot = break_at_restarts(t, base_res, corr_res)
+    a1.plot(t_plot, base_plot, lw=0.8, color="tab:red", label="measured − base")
+    a1.plot(t_plot, corr_plot, lw=0.8, color="tab:blue", label="measured − corrected")
     a1.set(xlabel="time [s]", ylabel=f"residual [{unit}]", title="residual")
     a1.legend(fontsize=8)
     dt = float(np.median(np.diff(t)))
