@@ -250,7 +250,8 @@ def build_parser() -> argparse.ArgumentParser:
         type=int,
         nargs=2,
         metavar=("FIRST", "LAST"),
-        help="[FIRST, LAST) spans evaluated (default: the two middle spans, 5 7 of 12)",
+        help="[FIRST, LAST) spans evaluated (default: the two middle spans, 5 7 of 12); the run "
+        "ends after the window (give LAST = the spans to run the whole line)",
     )
     simulate.add_argument(
         "--time-step", type=_positive_float, metavar="S", help="solver step in s (model default)"

@@ -6,6 +6,12 @@ and the catenary (``catenary.model``: ``lumped`` or ``fe``); the pantograph adds
 and returns its contact points, the catenary adds itself under them. The head centre of the
 leading pantograph starts at the catenary's start position; trailing pantographs
 (``run.trailing_pantographs_m``) follow at the given distances.
+
+The run ends once the statistics have what they read (:func:`window_travel_m`): the last
+head past the evaluation window ``run.eval_spans``, plus the tail its filter and the
+catenary's window metrics read after it — or at the end of the line, whichever comes first.
+The state inside the window depends only on the motion before it, so the spans after the
+window, which are still built (the FE line's waves reflect from them), need not be run.
 """
 
 from __future__ import annotations
@@ -49,7 +55,10 @@ class BuiltModel:
     force_backend: str
     contacts: list[ContactPoint]
     start_position_m: float
+    #: Distance the leading head centre travels in the run (the window and its tail, or the
+    #: line); ``line_travel_m`` the distance to the line's end.
     travel_m: float
+    line_travel_m: float
     column_readers: list[ColumnReader]
     sensors: dict[str, Any] = field(default_factory=dict)
     drawing: dict[str, Any] = field(default_factory=dict)
@@ -80,6 +89,39 @@ class BuiltModel:
         """Free the Exudyn system (SC.Reset(): dropped symbolic systems leak otherwise)."""
         self.SC.Reset()
         self.keep_alive.clear()
+
+
+#: Decay time constants of the statistics' low-pass the run goes on past the window: the
+#: zero-phase filter's backward pass starts at the record's end, and its start-up transient
+#: decays as exp(−ζ ω_c t) (2nd-order Butterworth: ζ ω_c = ω_c/√2); after 20 time constants
+#: e^−20 ≈ 2e-9 of it is left in the window's last sample (0.23 s at a 20 Hz corner).
+FILTER_TAIL_TIME_CONSTANTS = 20.0
+
+
+def lowpass_hz(model_or_parameters: Any, run: RunConditions) -> float:
+    """The statistics' low-pass corner: the run's, or the catenary kind's default."""
+    if run.lowpass_hz is not None:
+        return float(run.lowpass_hz)
+    parameters = getattr(model_or_parameters, "parameters", model_or_parameters)
+    return CATENARY_KINDS[parameters.catenary_kind].default_lowpass_hz
+
+
+def window_travel_m(
+    parameters: Parameters, run: RunConditions, start_m: float, behind_m: float
+) -> float:
+    """Distance the leading head centre travels until the statistics have what they read.
+
+    The last head (``behind_m`` behind the leading one) reaches the window's end
+    ``run.eval_spans[1]`` spans, then runs on by the catenary kind's
+    ``tail_after_window_m`` and by :data:`FILTER_TAIL_TIME_CONSTANTS` of the low-pass.
+    """
+    kind = CATENARY_KINDS[parameters.catenary_kind]
+    corner_hz = lowpass_hz(parameters, run)
+    decay_s = math.sqrt(2.0) / (2.0 * math.pi * corner_hz) if corner_hz > 0 else 0.0
+    filter_tail_s = FILTER_TAIL_TIME_CONSTANTS * decay_s
+    tail_m = max(kind.tail_after_window_m(parameters.catenary), run.speed_m_per_s * filter_tail_s)
+    window_end_m = run.eval_spans[1] * parameters.catenary.span_length_m
+    return window_end_m + behind_m + tail_m - start_m
 
 
 def _shift(contacts: list[ContactPoint], dx_m: float) -> list[ContactPoint]:
@@ -116,6 +158,7 @@ def build_model(
     start = kind.start_position_m(parameters.catenary, behind)
     contacts = _shift(contacts, start)
     catenary_columns = kind.add(b, parameters.catenary, contacts)
+    line_m = kind.travel_m(parameters.catenary, run.n_spans, behind)
     model = BuiltModel(
         SC=b.SC,
         mbs=b.mbs,
@@ -124,7 +167,8 @@ def build_model(
         force_backend=backend,
         contacts=contacts,
         start_position_m=start,
-        travel_m=kind.travel_m(parameters.catenary, run.n_spans, behind),
+        travel_m=min(line_m, window_travel_m(parameters, run, start, behind)),
+        line_travel_m=line_m,
         column_readers=[catenary_columns, columns],
         sensors=b.sensors,
         drawing=b.drawing,

@@ -16,6 +16,7 @@ zero contact force). ``sum_std_N`` = σ_front + σ_rear (the response of seed Ta
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -24,8 +25,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from panto_doe.model.assembly import BuiltModel, build_model
-from panto_doe.model.catenary import CATENARY_KINDS
+from panto_doe.model.assembly import BuiltModel, build_model, lowpass_hz
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.filters import lowpass
 from panto_doe.model.metrics import SUM_STD, SUPPORT_UPLIFT
@@ -117,8 +117,11 @@ def _coordinates(model: BuiltModel) -> int:
 
 
 def end_time_s(model: BuiltModel) -> float:
-    """Simulated time [s]: the head centre travels the catenary's travel distance."""
-    return model.travel_m / model.run.speed_m_per_s
+    """Simulated time [s]: the head centre travels ``model.travel_m`` (the window and its
+    tail, or the line), rounded up to a whole number of steps of ``run.time_step_s``."""
+    run = model.run
+    steps = math.ceil(model.travel_m / run.speed_m_per_s / run.time_step_s - 1e-9)
+    return steps * run.time_step_s
 
 
 def _timeseries(model: BuiltModel) -> dict[str, np.ndarray]:
@@ -214,14 +217,6 @@ def _support_uplift_mm(
     return float(1e3 * max(np.max(timeseries[c]) for c in inside))
 
 
-def lowpass_hz(model_or_parameters: Any, run: RunConditions) -> float:
-    """The statistics' low-pass corner: the run's, or the catenary kind's default."""
-    if run.lowpass_hz is not None:
-        return float(run.lowpass_hz)
-    parameters = getattr(model_or_parameters, "parameters", model_or_parameters)
-    return CATENARY_KINDS[parameters.catenary_kind].default_lowpass_hz
-
-
 def run_model(model: BuiltModel, settings: Any = None) -> dict[str, np.ndarray]:
     """Solve an assembled model and return its time series' columns (SimulationError on
     failure).
@@ -257,6 +252,19 @@ def run_model(model: BuiltModel, settings: Any = None) -> dict[str, np.ndarray]:
     return ts
 
 
+def solve_and_evaluate(model: BuiltModel) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+    """Solve a built model, reset it, and return its time series and window metrics."""
+    run, parameters = model.run, model.parameters
+    offsets = {c.name: c.head_offset_m for c in model.contacts}
+    try:
+        ts = run_model(model)
+    finally:
+        model.reset()
+    span = parameters.catenary.span_length_m
+    metrics = compute_metrics(ts, span, run.eval_spans, lowpass_hz(parameters, run), offsets)
+    return ts, metrics
+
+
 def simulate(parameters: Parameters, run: RunConditions) -> SimulationResult:
     """Build, solve and evaluate one run; the Exudyn system is reset afterwards.
 
@@ -266,12 +274,5 @@ def simulate(parameters: Parameters, run: RunConditions) -> SimulationResult:
         When the solver fails, the time limit is hit or the solution is not finite.
     """
     start = time.perf_counter()
-    model = build_model(parameters, run)
-    offsets = {c.name: c.head_offset_m for c in model.contacts}
-    try:
-        ts = run_model(model)
-    finally:
-        model.reset()
-    span = parameters.catenary.span_length_m
-    metrics = compute_metrics(ts, span, run.eval_spans, lowpass_hz(parameters, run), offsets)
+    ts, metrics = solve_and_evaluate(build_model(parameters, run))
     return SimulationResult(ts, metrics, time.perf_counter() - start)

@@ -66,6 +66,9 @@ class CatenaryKind:
         the reader returns ``time_s``, ``contact_force_{name}_N`` and the kind's columns.
     default_lowpass_hz : float
         Low-pass corner of the contact-force statistics when the run names none (0: raw).
+    tail_after_window_m : callable
+        ``tail_after_window_m(params)``: how far past the evaluation window the last head
+        must run for the kind's own window metrics (0: none read after the window).
     """
 
     name: str
@@ -75,6 +78,7 @@ class CatenaryKind:
     travel_m: Callable[[Any, int, float], float]
     add: Callable[[Any, Any, list[ContactPoint]], ColumnReader]
     default_lowpass_hz: float
+    tail_after_window_m: Callable[[Any], float]
 
 
 @dataclass(frozen=True)
