@@ -34,6 +34,7 @@ from panto_doe.discrepancy.line_problem import (
 )
 from panto_doe.discrepancy.search import Candidate, SearchOutcome
 from panto_doe.discrepancy.synthetic import FE_LINE, LUMPED_LINE, write_line_experiment
+from panto_doe.model.run import middle_spans
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "data" / "experiments" / "line_test_aero_uplift.yaml"
@@ -104,7 +105,10 @@ def test_simulate_output_without_conditions_is_reproduced(tmp_path):
     problem = line_problem(load_experiment(exp_file))
     span = problem.base["catenary.span_length_m"]
     assert problem.t.size > 0
-    assert np.ptp(problem.t) * 180 / 3.6 == pytest.approx(3 * span, rel=0.01)  # spans 1-4
+    # simulate's run ends after its window (the middle spans 1-3 of 4): the record implies
+    # and the problem reads spans 1-3
+    first, last = middle_spans(4)
+    assert np.ptp(problem.t) * 180 / 3.6 == pytest.approx((last - first) * span, rel=0.01)
     # same model, same conditions, same sampling: the difference is exactly 0 (measured);
     # 1e-6 of the range only leaves room for the CSV round trip of another pandas version
     assert np.max(np.abs(problem.y - problem.predict({}))) < 1e-6 * np.ptp(problem.y)
