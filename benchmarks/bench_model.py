@@ -18,6 +18,10 @@ sparse       ``step`` with Exudyn's sparse linear solver (EigenSparse) instead o
              (the default from ``simulate.SPARSE_FROM_COORDINATES`` coordinates)
 jac_step     ``step`` with a Jacobian update every step (modifiedNewtonJacUpdatePerStep)
 full_newton  ``step`` with full Newton (useModifiedNewton = False)
+residual     ``step`` with Newton's error measured on the solution increment
+             (newton.residualMode = 1) instead of the residual
+index2       ``step`` with Newmark and index-2 (velocity-level) constraints
+abs_tol      ``step`` with a Newton absolute tolerance of 1e-6 instead of 1e-10
 euler        ``step`` with Euler-parameter rotation nodes instead of Rxyz
 python       ``step`` with Python user functions instead of symbolic ones
 floor        ``step`` with built-in linear connectors (changes the physics: the floor only)
@@ -68,6 +72,22 @@ def _full_newton(s: Any) -> None:
     s.timeIntegration.newton.useModifiedNewton = False
 
 
+def _increment_residual(s: Any) -> None:
+    _dense(s)
+    s.timeIntegration.newton.residualMode = 1
+
+
+def _index2(s: Any) -> None:
+    _dense(s)
+    s.timeIntegration.generalizedAlpha.useNewmark = True
+    s.timeIntegration.generalizedAlpha.useIndex2Constraints = True
+
+
+def _absolute_tolerance(s: Any) -> None:
+    _dense(s)
+    s.timeIntegration.newton.absoluteTolerance = 1e-6
+
+
 Tweak = Callable[[Any], None] | None
 VARIANTS: dict[str, tuple[dict[str, Any], Tweak]] = {
     "today": (TODAY, _dense),
@@ -86,6 +106,9 @@ VARIANTS: dict[str, tuple[dict[str, Any], Tweak]] = {
     "sparse": (STEP, _sparse),
     "jac_step": (STEP, _jacobian_every_step),
     "full_newton": (STEP, _full_newton),
+    "residual": (STEP, _increment_residual),
+    "index2": (STEP, _index2),
+    "abs_tol": (STEP, _absolute_tolerance),
     "euler": ({**STEP, "rotation_node": "RotationEulerParameters"}, _dense),
     "python": ({**STEP, "force_backend": "python"}, _dense),
     "floor": ({**STEP, "force_backend": "linear"}, _dense),
