@@ -8,7 +8,7 @@ leading pantograph starts at the catenary's start position; trailing pantographs
 (``run.trailing_pantographs_m``) follow at the given distances.
 
 The run ends once the statistics have what they read (:func:`window_travel_m`): the last
-head past the evaluation window ``run.eval_spans``, plus the tail its filter and the
+contact point past the evaluation window ``run.eval_spans``, plus the tail its filter and the
 catenary's window metrics read after it — or at the end of the line, whichever comes first.
 The state inside the window depends only on the motion before it, so the spans after the
 window, which are still built (the FE line's waves reflect from them), need not be run.
@@ -111,8 +111,9 @@ def window_travel_m(
 ) -> float:
     """Distance the leading head centre travels until the statistics have what they read.
 
-    The last head (``behind_m`` behind the leading one) reaches the window's end
-    ``run.eval_spans[1]`` spans, then runs on by the catenary kind's
+    The last contact point (``behind_m`` behind the leading head centre: the rear strip of
+    the last pantograph) reaches the window's end ``run.eval_spans[1]`` spans, then runs on
+    by the catenary kind's
     ``tail_after_window_m`` and by :data:`FILTER_TAIL_TIME_CONSTANTS` of the low-pass.
     """
     kind = CATENARY_KINDS[parameters.catenary_kind]

@@ -141,8 +141,8 @@ class RunConditions:
     speed_kmh : float
         Train speed [km/h].
     n_spans : int
-        Number of spans of the line (seed: 12). The run ends once the last head has passed
-        the evaluation window and the tail its statistics read
+        Number of spans of the line (seed: 12). The run ends once the last contact point has
+        passed the evaluation window and the tail its statistics read
         (:func:`panto_doe.model.assembly.window_travel_m`): the spans after that are
         built (the FE line's waves reflect from them) but not run.
     eval_spans : tuple[int, int] or None

@@ -67,8 +67,8 @@ class CatenaryKind:
     default_lowpass_hz : float
         Low-pass corner of the contact-force statistics when the run names none (0: raw).
     tail_after_window_m : callable
-        ``tail_after_window_m(params)``: how far past the evaluation window the last head
-        must run for the kind's own window metrics (0: none read after the window).
+        ``tail_after_window_m(params)``: how far past the evaluation window the last contact
+        point must run for the kind's own window metrics (0: none read after the window).
     """
 
     name: str
