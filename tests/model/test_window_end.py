@@ -30,6 +30,8 @@ def _solve(params, run: RunConditions, to_line_end: bool) -> tuple[dict, dict]:
 
 
 def _assert_same_statistics(window: dict, line: dict, rtol: float) -> None:
+    # abs=1e-9 N (or share): for statistics that are exactly 0 (no contact loss: loss share
+    # 0), where a relative tolerance has no scale
     for key, values in line.items():
         if isinstance(values, dict):
             for name in STATISTICS:
