@@ -5,7 +5,8 @@ cost in Exudyn, to decide whether that lever can reach goal 2 (benchmarks/bench_
 the redundant formulation, 44 ODE2 + 45 algebraic coordinates, costs ~110 CPU-ms per
 simulated second at the default step; goal ≤ ~26).
 
-The tree (9 joint coordinates, built from :func:`panto_doe.model.geometry.frame_geometry`
+The tree (9 joint coordinates, built from
+:func:`panto_doe.model.pantograph.wbl88_geometry.frame_geometry`
 with the WBL88's masses and inertias): lower arm (revolute y at A), upper arm (revolute at
 B), head (revolute at E), coupling rod (revolute at A2), levelling link (revolute at G on
 the lower arm), per strip a prismatic z link on the head and a revolute x (roll) link. The
@@ -62,18 +63,18 @@ import numpy as np
 from panto_doe.model import RunConditions, build_model, load_parameter_set
 from panto_doe.model.assembly import BuiltModel
 from panto_doe.model.builder import GRAVITY_M_PER_S2, Builder
-from panto_doe.model.catenary import ContactPoint
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.forces import PYTHON_MATH, frame_force, math_namespace, suspension_force
-from panto_doe.model.geometry import frame_geometry, head_path
-from panto_doe.model.pantograph import (
+from panto_doe.model.interface import ContactPoint
+from panto_doe.model.pantograph import PANTOGRAPH_KINDS
+from panto_doe.model.pantograph.wbl88 import (
     STRIPS,
     _box_inertia,
     _frame_along,
     _xz,
     static_state,
 )
-from panto_doe.model.pantographs import PANTOGRAPH_KINDS
+from panto_doe.model.pantograph.wbl88_geometry import frame_geometry, head_path
 from panto_doe.model.simulate import end_time_s, solver_settings
 
 SPEED_KMH = 220.0
@@ -117,9 +118,9 @@ class _Tree:
         return self.link(kind, parent, offset, mass, 0.5 * (p0 + p1) - p0, R @ inertia @ R.T)
 
 
-def _frame_tree(b: Builder, tree: _Tree) -> dict[str, Any]:
+def _frame_tree(b: Builder, p: Any, tree: _Tree) -> dict[str, Any]:
     """Frame and head links; the hinge points and link indices by name."""
-    fr, hd = b.p.frame, b.p.head
+    fr, hd = p.frame, p.head
     g = frame_geometry(fr)
     pts = {k: _xz(getattr(g, k)) for k in ("A", "B", "E", "D", "A2", "G", "H")}
     A, B, E, D, A2, G, H = (pts[k] for k in ("A", "B", "E", "D", "A2", "G", "H"))
@@ -133,7 +134,7 @@ def _frame_tree(b: Builder, tree: _Tree) -> dict[str, Any]:
     return {**pts, "lower": lower, "upper": upper, "head": head, "rod": rod, "link": link}
 
 
-def _head_holding_stiffness(b: Builder, lower: int, n: int) -> list[float]:
+def _head_holding_stiffness(b: Builder, p: Any, lower: int, n: int) -> list[float]:
     """Joint stiffnesses: on the lower arm the catenary's mean stiffness seen at the head,
     K_0 (dz_E/dθ1)²; zero elsewhere.
 
@@ -141,17 +142,19 @@ def _head_holding_stiffness(b: Builder, lower: int, n: int) -> list[float]:
     frame would have no restoring force and drift (the real contact carries the catenary's
     stiffness to the head).
     """
-    g = frame_geometry(b.p.frame)
+    g = frame_geometry(p.frame)
     step = 1e-6
-    z = head_path(b.p.frame, g, np.array([-step, step]))[:, 1]
+    z = head_path(p.frame, g, np.array([-step, step]))[:, 1]
     stiffness = [0.0] * n
-    stiffness[lower] = b.p.catenary.mean_stiffness_N_per_m * ((z[1] - z[0]) / (2 * step)) ** 2
+    stiffness[lower] = p.catenary.mean_stiffness_N_per_m * ((z[1] - z[0]) / (2 * step)) ** 2
     return stiffness
 
 
-def _strip_links(b: Builder, tree: _Tree, frame: dict[str, Any], compression_m: float) -> list:
+def _strip_links(
+    b: Builder, p: Any, tree: _Tree, frame: dict[str, Any], compression_m: float
+) -> list:
     """(prismatic link, roll link, top-stop point relative to E) of each strip."""
-    hd, JT = b.p.head, load_exudyn().JointType
+    hd, JT = p.head, load_exudyn().JointType
     inertia = _box_inertia(hd.strip_mass_kg, 0.04, hd.strip_length_m, 0.04)
     out = []
     for sign in (1.0, -1.0):
@@ -169,13 +172,13 @@ def _strip_links(b: Builder, tree: _Tree, frame: dict[str, Any], compression_m: 
     return out
 
 
-def _add_tree(b: Builder, variant: str) -> list[ContactPoint]:
+def _add_tree(b: Builder, p: Any, variant: str) -> list[ContactPoint]:
     """The probe's tree, its closures and forces per ``variant``; the strips' contact points."""
     exu, ii = b.exu, b.ii
-    hd, st = b.p.head, static_state(b.p, b.run.speed_kmh)
+    hd, st = p.head, static_state(p, b.run.speed_kmh)
     tree = _Tree()
-    frame = _frame_tree(b, tree)
-    strips = _strip_links(b, tree, frame, st.suspension_compression_m)
+    frame = _frame_tree(b, p, tree)
+    strips = _strip_links(b, p, tree, frame, st.suspension_compression_m)
     n = len(tree.types)
     forces = [[0.0, 0.0, 0.0] for _ in range(n)]
     forces[frame["head"]] = [0.0, 0.0, st.uplift_force_N - hd.mass_kg * GRAVITY_M_PER_S2]
@@ -200,7 +203,7 @@ def _add_tree(b: Builder, variant: str) -> list[ContactPoint]:
             linkCOMs=exu.Vector3DList(tree.coms),
             linkMasses=tree.masses,
             linkForces=exu.Vector3DList(forces),
-            jointPControlVector=_head_holding_stiffness(b, frame["lower"], n),
+            jointPControlVector=_head_holding_stiffness(b, p, frame["lower"], n),
             jointDControlVector=[0.0] * n,
             jointPositionOffsetVector=[0.0] * n,
             jointVelocityOffsetVector=[0.0] * n,
@@ -226,9 +229,9 @@ def _add_tree(b: Builder, variant: str) -> list[ContactPoint]:
                 )
             )
     if variant == "tree_markers":
-        _marker_springs(b, marker, frame, strips)
+        _marker_springs(b, p, marker, frame, strips)
     elif variant == "tree_forces":
-        _joint_forces(b, item, n, frame, strips, st.suspension_compression_m)
+        _joint_forces(b, p, item, n, frame, strips, st.suspension_compression_m)
     contacts = []
     for name, (heave, _, top) in zip(STRIPS, strips, strict=True):
         coordinate = b.mbs.AddMarker(ii.MarkerNodeCoordinate(nodeNumber=node, coordinate=heave))
@@ -244,11 +247,11 @@ def _add_tree(b: Builder, variant: str) -> list[ContactPoint]:
     return contacts
 
 
-def _marker_springs(b: Builder, marker: Any, frame: dict[str, Any], strips: list) -> None:
+def _marker_springs(b: Builder, p: Any, marker: Any, frame: dict[str, Any], strips: list) -> None:
     """Suspensions and frame damper as distance connectors on tree markers (symbolic laws)."""
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
-    fr, hd, hs, ii = b.p.frame, b.p.head, b.p.head_suspension, b.ii
+    fr, hd, hs, ii = p.frame, p.head, p.head_suspension, b.ii
     m = math_namespace("symbolic")
 
     def symbolic(law: Any) -> Any:
@@ -293,11 +296,11 @@ def _marker_springs(b: Builder, marker: Any, frame: dict[str, Any], strips: list
 
 
 def _joint_forces(
-    b: Builder, item: Any, n: int, frame: dict[str, Any], strips: list, compression_m: float
+    b: Builder, p: Any, item: Any, n: int, frame: dict[str, Any], strips: list, compression_m: float
 ) -> None:
     """Suspensions (end rise u = z + y sin φ) and frame damper (stroke r sin δ) in joint space."""
-    fr, hs = b.p.frame, b.p.head_suspension
-    r, y, lower = fr.damper_lever_arm_m, b.p.head.suspension_lateral_offset_m, frame["lower"]
+    fr, hs = p.frame, p.head_suspension
+    r, y, lower = fr.damper_lever_arm_m, p.head.suspension_lateral_offset_m, frame["lower"]
     links = [(heave, roll) for heave, roll, _ in strips]
 
     def force(mbs: Any, t: float, i: Any, q: Any, q_t: Any) -> np.ndarray:
@@ -323,8 +326,10 @@ def _build(params: Any, run: RunConditions, variant: str) -> BuiltModel:
     if variant in ("full", "reduced"):
         return build_model(params, dataclasses.replace(run, configuration=variant))
 
-    def add(b: Builder, head_offsets_m: tuple[float, ...]) -> tuple[list[ContactPoint], Any]:
-        return _add_tree(b, variant), lambda series: {}
+    def add(
+        b: Builder, groups: dict[str, Any], head_offsets_m: tuple[float, ...]
+    ) -> tuple[list[ContactPoint], Any]:
+        return _add_tree(b, params, variant), lambda series: {}
 
     kind = dataclasses.replace(PANTOGRAPH_KINDS[params.pantograph_kind], add=add)
     with mock.patch.dict(PANTOGRAPH_KINDS, {params.pantograph_kind: kind}):

@@ -11,7 +11,7 @@ from types import SimpleNamespace
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.workflow import _corrected_parameter_set
 from panto_doe.model import list_parameter_sets, load_parameter_set
-from panto_doe.model.rig import RigSuspension
+from panto_doe.model.suspension import HeadSuspension
 
 ROOT = Path(__file__).parents[2]
 EXPERIMENT = ROOT / "data" / "experiments" / "free_decay_friction.yaml"
@@ -23,7 +23,7 @@ CITED_FILE = re.compile(
 
 def test_only_values_the_experiment_gives_are_credited_to_it():
     exp = load_experiment(EXPERIMENT)
-    values = {**RigSuspension(**vars(exp.suspension)).to_dict(), "friction_N": 0.31}
+    values = {**HeadSuspension(**vars(exp.suspension)).to_dict(), "friction_N": 0.31}
     case = SimpleNamespace(dotted={name: f"head_suspension.{name}" for name in values})
     summary = {"fitted": {"friction_N": 0.31}, "named_effect": "friction", "verdict": "explained"}
     doc = _corrected_parameter_set(exp, case, values, summary)

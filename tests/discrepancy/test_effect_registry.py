@@ -7,9 +7,10 @@ import numpy as np
 from panto_doe.discrepancy import rig_fast
 from panto_doe.discrepancy.effects import LIBRARY, effects_for, force_terms
 from panto_doe.discrepancy.stribeck import EXCESS, STRIBECK, VELOCITY, stribeck_force
-from panto_doe.model.rig import RigConditions, RigSuspension
+from panto_doe.model.rig import RigConditions
+from panto_doe.model.suspension import HeadSuspension
 
-SUSP = RigSuspension(10.0, 1000.0, 0.0335, 7550.0, 2.6, 0.3)
+SUSP = HeadSuspension(10.0, 1000.0, 0.0335, 7550.0, 2.6, 0.3)
 RIG = RigConditions(0.8, 25.0, 0.025)
 
 

@@ -26,14 +26,15 @@ from panto_doe.discrepancy.rig_problem import (
 from panto_doe.discrepancy.synthetic import RIG
 from panto_doe.model import rig as exudyn_rig
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
-from panto_doe.model.rig import RigConditions, RigSuspension
+from panto_doe.model.rig import RigConditions
+from panto_doe.model.suspension import HeadSuspension
 
 #: A release that bounces on the top stop (the synthetic RIG stays clear of it).
 BOUNCE = RigConditions(mass_kg=0.8, static_load_N=35.0, initial_compression_m=0.045)
 NOISE_SHARE = 0.003  # white noise of the synthetic data, fraction of the range
 CASES = {
-    "seed_table1_friction": RigSuspension(10, 1000, 0.0335, 7550, 2.6, 0.5),
-    "hardening_quadratic": RigSuspension(
+    "seed_table1_friction": HeadSuspension(10, 1000, 0.0335, 7550, 2.6, 0.5),
+    "hardening_quadratic": HeadSuspension(
         10,
         1000,
         0.0335,
@@ -121,7 +122,7 @@ def test_law_is_separable():
 
 
 def test_zero_end_stop_stiffness_means_no_end_stop():
-    susp = RigSuspension(10, 1000, 0.0335, 0.0, 2.6, 0.0)
+    susp = HeadSuspension(10, 1000, 0.0335, 0.0, 2.6, 0.0)
     z = np.array([0.02, 0.05])
     f = suspension_force(NUMPY_MATH, z, np.zeros(2), susp.law())
     np.testing.assert_allclose(f, 10 + 1000 * z, atol=1e-9)

@@ -17,7 +17,7 @@ from panto_doe.discrepancy.synthetic import RIG, Scenario, write_experiment
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.model import load_parameter_set
 from panto_doe.model import rig as exudyn_rig
-from panto_doe.model.rig import SUSPENSION_FIELDS, RigSuspension
+from panto_doe.model.suspension import SUSPENSION_FIELDS, HeadSuspension
 
 
 def _diagnose(tmp_path, scenario):
@@ -57,7 +57,7 @@ def test_end_stop_named_outputs_written_and_corrected_model_runs_in_exudyn(tmp_p
     # the corrected model is a parameter set: load it, run the Exudyn rig, close the gap
     params = load_parameter_set(tmp_path / "out" / "corrected_model.yaml")
     hs = params.head_suspension
-    susp = RigSuspension(**{f: getattr(hs, f) for f in SUSPENSION_FIELDS})
+    susp = HeadSuspension(**{f: getattr(hs, f) for f in SUSPENSION_FIELDS})
     exp = load_experiment(yaml_path)
     table = exp.runs[0].table
     t = table["time_s"].to_numpy()

@@ -16,9 +16,12 @@ from panto_doe.model import (
     load_parameter_set,
     load_table2_ranges,
 )
-from panto_doe.model.pantograph import HeadSuspension
 from panto_doe.model.parameters import PARAMETER_SET_DIR, VALID_PATHS, table2_range
-from panto_doe.model.rig import OPTIONAL_SUSPENSION_FIELDS, SUSPENSION_FIELDS
+from panto_doe.model.suspension import (
+    OPTIONAL_SUSPENSION_FIELDS,
+    SUSPENSION_FIELDS,
+    HeadSuspension,
+)
 
 REQUIRED_HEAD_SUSPENSION = (
     "preload_N",
@@ -74,10 +77,20 @@ def test_table2_ranges():
     }
 
 
-def test_rig_suspension_has_the_head_suspension_fields():
-    rig = {*SUSPENSION_FIELDS, *OPTIONAL_SUSPENSION_FIELDS}
-    assert rig == {f.name for f in dataclasses.fields(HeadSuspension)}
+def test_a_set_gives_the_suspension_fields_a_rig_may_leave_out(tmp_path: Path):
+    """The rig's defaults of :class:`HeadSuspension` do not stand in for a parameter set's
+    value: a set without one of those fields is refused."""
     assert SUSPENSION_FIELDS[:2] == ("preload_N", "stiffness_N_per_m")
+    assert {*SUSPENSION_FIELDS, *OPTIONAL_SUSPENSION_FIELDS} == {
+        f.name for f in dataclasses.fields(HeadSuspension)
+    }
+    document = yaml.safe_load((PARAMETER_SET_DIR / "larsson_drugge_table1.yaml").read_text())
+    for name in OPTIONAL_SUSPENSION_FIELDS:
+        del document["parameters"]["head_suspension"][name]
+    path = tmp_path / "no_options.yaml"
+    path.write_text(yaml.safe_dump(document), encoding="utf-8")
+    with pytest.raises(InputError, match="missing parameter"):
+        load_parameter_set(path)
 
 
 def test_table2_range_by_path():

@@ -12,8 +12,8 @@ import pytest
 from scipy.optimize import brentq
 
 import panto_doe.model.forces as forces
-import panto_doe.model.geometry as geometry
-import panto_doe.model.pantograph as pantograph
+import panto_doe.model.pantograph.wbl88 as pantograph
+import panto_doe.model.pantograph.wbl88_geometry as geometry
 from panto_doe.model import RunConditions, build_model, load_parameter_set
 from panto_doe.model.roots import RELATIVE_TOLERANCE, find_root
 

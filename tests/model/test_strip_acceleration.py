@@ -14,7 +14,7 @@ import numpy as np
 
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 from panto_doe.model.builder import GRAVITY_M_PER_S2
-from panto_doe.model.pantograph import STRIPS, strip_acceleration_column
+from panto_doe.model.pantograph.wbl88 import STRIPS, strip_acceleration_column
 
 
 def test_strip_acceleration_satisfies_the_strips_force_balance():

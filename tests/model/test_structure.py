@@ -13,7 +13,7 @@ from panto_doe.model import (
     load_parameter_set,
     simulate,
 )
-from panto_doe.model.geometry import frame_geometry, head_path
+from panto_doe.model.pantograph.wbl88_geometry import frame_geometry, head_path
 
 PARAMS = load_parameter_set("larsson_drugge_table1")
 

@@ -24,7 +24,7 @@ from scipy.optimize import brentq
 
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 from panto_doe.model.forces import PYTHON_MATH, contact_force, suspension_force
-from panto_doe.model.pantograph import REDUCED_PIVOT_HEIGHT_M
+from panto_doe.model.pantograph.wbl88 import REDUCED_PIVOT_HEIGHT_M
 
 G = 9.81
 # 120 km/h: with the head locked the strips cannot follow the pole stiffness peaks at higher

@@ -88,7 +88,7 @@ from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
 from panto_doe.errors import InputError
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
-from panto_doe.model.rig import end_stop_stiffness
+from panto_doe.model.suspension import end_stop_stiffness
 
 KIND = "driven"
 METHODS = ("inverse_dynamics", "output_error")

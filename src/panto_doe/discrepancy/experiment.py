@@ -37,12 +37,11 @@ from panto_doe.discrepancy.candidates import check_candidates
 from panto_doe.errors import InputError, nearest
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.parameters import list_parameter_sets, load_parameter_set
-from panto_doe.model.rig import (
+from panto_doe.model.rig import RIG_FIELDS, RigConditions
+from panto_doe.model.suspension import (
     OPTIONAL_SUSPENSION_FIELDS,
-    RIG_FIELDS,
     SUSPENSION_FIELDS,
-    RigConditions,
-    RigSuspension,
+    HeadSuspension,
 )
 from panto_doe.resources import DEFAULT_PARAMETER_SET
 from panto_doe.yamlsource import load_yaml
@@ -122,7 +121,7 @@ class Experiment:
     kind: str
     runs: tuple[Run, ...]
     rig: RigConditions | None = None
-    suspension: RigSuspension | None = None
+    suspension: HeadSuspension | None = None
     parameter_set: str | None = None
     overrides: dict[str, float] = field(default_factory=dict)
     refit: tuple[str, ...] = ()
@@ -308,7 +307,7 @@ def _parameter_set(path: Path, fieldname: str, value: object) -> str:
     return value
 
 
-def _suspension(path: Path, raw: dict) -> RigSuspension:
+def _suspension(path: Path, raw: dict) -> HeadSuspension:
     block = _mapping(path, "suspension", raw.get("suspension"))
     values: dict[str, float] = {}
     if "parameter_set" in raw:
@@ -328,7 +327,7 @@ def _suspension(path: Path, raw: dict) -> RigSuspension:
     for positive in ("stiffness_N_per_m",):
         if values[positive] <= 0:
             raise _err(path, f"suspension.{positive}", values[positive], "must be positive", "> 0")
-    return RigSuspension(**values)
+    return HeadSuspension(**values)
 
 
 def _rig(path: Path, raw: dict) -> RigConditions:
@@ -377,7 +376,7 @@ SCALE_RATIO = 30.0
 
 
 def _check_scale(
-    path: Path, kind: str, table: pd.DataFrame, rig: RigConditions, susp: RigSuspension
+    path: Path, kind: str, table: pd.DataFrame, rig: RigConditions, susp: HeadSuspension
 ) -> None:
     """InputError when the record's scale contradicts the experiment (a unit written wrong).
 

@@ -39,7 +39,7 @@ from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.search import SearchOutcome, noise_resolution, systematic
 from panto_doe.errors import InputError
 from panto_doe.model import RunConditions, load_parameter_set, simulate
-from panto_doe.model.pantograph import strip_acceleration_column
+from panto_doe.model.pantograph.wbl88 import strip_acceleration_column
 
 #: A line test is compared sample by sample up to its record's Nyquist frequency, not in the
 #: 0–20 Hz band of the statistics: its runs read the unfiltered band, and so take the step

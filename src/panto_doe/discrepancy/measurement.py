@@ -28,7 +28,7 @@ carries a mass the model's acceleration shows (line tests):
   from the contact force by ``m a``, m = m_s − m_corr: positive when under-corrected (m_s
   when not corrected at all), negative when over-corrected. ``a`` is the model's own,
   noise-free acceleration of the strip's centre of mass (the solver's, not a difference
-  quotient: ``panto_doe.model.pantograph.strip_acceleration_column``), which carries the
+  quotient: ``panto_doe.model.pantograph.wbl88.strip_acceleration_column``), which carries the
   whole mass whatever the contact point along the strip. Physical range ±m_s of the
   parameter set in use (``head.strip_mass_kg``; from no correction to one of twice the
   mass): the cells sit under the strip, so no more than its mass is above them. Fit bounds

@@ -27,7 +27,8 @@ import numba
 import numpy as np
 
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
-from panto_doe.model.rig import RigConditions, RigSuspension
+from panto_doe.model.rig import RigConditions
+from panto_doe.model.suspension import HeadSuspension
 
 #: A velocity-only force term [N] of the compression velocity [m/s].
 VelocityTerm = Callable[[np.ndarray], np.ndarray]
@@ -38,7 +39,7 @@ _V_MAX_M_PER_S = 20.0
 _N_V = 4001
 
 
-def _tables(susp: RigSuspension, z_max_m: float, extra: Sequence[VelocityTerm] = ()):
+def _tables(susp: HeadSuspension, z_max_m: float, extra: Sequence[VelocityTerm] = ()):
     """Tabulate the elastic and dissipative parts of the law for one parameter vector;
     ``extra`` velocity-only force terms (effects' own, effects.force_terms) join the latter."""
     law = susp.law()
@@ -127,7 +128,7 @@ def _integrate(z_init, mass, load, h, n_steps, z0, dz, etab, v0, u0, du, dtab):
 
 
 def simulate_free_decay(
-    susp: RigSuspension,
+    susp: HeadSuspension,
     rig: RigConditions,
     time_s: np.ndarray,
     step_s: float = STEP_S,
@@ -159,7 +160,7 @@ def simulate_free_decay(
 
 
 def force_displacement(
-    susp: RigSuspension,
+    susp: HeadSuspension,
     rig: RigConditions,
     displacement_m: np.ndarray,
     velocity_m_per_s: np.ndarray,

@@ -16,7 +16,8 @@ from panto_doe.discrepancy.fingerprints import (
 )
 from panto_doe.discrepancy.fitting import Problem, noise_std
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
-from panto_doe.model.rig import RigConditions, RigSuspension
+from panto_doe.model.rig import RigConditions
+from panto_doe.model.suspension import HeadSuspension
 
 #: Savitzky–Golay windows tried for the imposed displacement, as fractions of the record.
 WINDOW_LADDER = (0.005, 0.01, 0.02, 0.05, 0.1, 0.2)
@@ -34,7 +35,7 @@ def _windows(n: int) -> list[int]:
     return sorted(w for w in {_odd_window(f, n) for f in WINDOW_LADDER} if w < n)
 
 
-def _spring_slope(susp: RigSuspension, z: np.ndarray) -> np.ndarray:
+def _spring_slope(susp: HeadSuspension, z: np.ndarray) -> np.ndarray:
     dz = 1e-6
     zero = np.zeros_like(z)
     law = susp.law()
@@ -84,7 +85,7 @@ def velocity_window(displacement_m: np.ndarray) -> int:
     return chosen
 
 
-def input_noise_force_std(susp: RigSuspension, displacement_m: np.ndarray) -> float:
+def input_noise_force_std(susp: HeadSuspension, displacement_m: np.ndarray) -> float:
     """Force noise caused by the noisy measured displacement after smoothing [N].
 
     σ_z from fourth differences, reduced by the smoothing gain √Σc² of the Savitzky–Golay
@@ -164,7 +165,7 @@ def creep_vreg(sigma: float, duration_s: float) -> float:
 
 def predict_rig(
     kind: str,
-    susp: RigSuspension,
+    susp: HeadSuspension,
     rig: RigConditions,
     time_s: np.ndarray,
     motion: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,

@@ -30,12 +30,13 @@ from panto_doe.doe.cache import cache_key
 from panto_doe.io import atomic_write_text
 from panto_doe.model import Parameters, RunConditions, load_parameter_set, simulate
 from panto_doe.model import rig as exudyn_rig
-from panto_doe.model.pantograph import strip_acceleration_column
-from panto_doe.model.rig import SUSPENSION_FIELDS, RigConditions, RigSuspension
+from panto_doe.model.pantograph.wbl88 import strip_acceleration_column
+from panto_doe.model.rig import RigConditions
+from panto_doe.model.suspension import SUSPENSION_FIELDS, HeadSuspension
 
 #: Base model of the synthetic experiments: Larsson & Drugge Table 1 (K, K_B, S, C), P assumed 10 N,
 #: friction off (the issue's example experiment file).
-BASE = RigSuspension(
+BASE = HeadSuspension(
     preload_N=10.0,
     stiffness_N_per_m=1000.0,
     end_stop_distance_m=0.0335,
@@ -78,8 +79,8 @@ def imposed_displacement(t: np.ndarray) -> np.ndarray:
 
 
 def draw_truth(
-    scenario: Scenario, rng: np.random.Generator, base: RigSuspension = BASE
-) -> tuple[RigSuspension, dict[str, float]]:
+    scenario: Scenario, rng: np.random.Generator, base: HeadSuspension = BASE
+) -> tuple[HeadSuspension, dict[str, float]]:
     """Base model with the scenario's effects at random magnitudes in their physical range."""
     base_for_truth = base
     truth: dict[str, float] = {}
@@ -118,7 +119,7 @@ def _out_of_library(
     return lfilter([alpha], [1, alpha - 1], y, zi=[y[0] * (1 - alpha)])[0], {"cutoff_Hz": cutoff}
 
 
-def generate(scenario: Scenario) -> tuple[pd.DataFrame, RigSuspension, dict]:
+def generate(scenario: Scenario) -> tuple[pd.DataFrame, HeadSuspension, dict]:
     """Measured table, the base model given to the workflow, and the hidden truth."""
     rng = np.random.default_rng(scenario.seed)
     base_given, truth = draw_truth(scenario, rng)

@@ -25,8 +25,9 @@ from typing import Any
 import numpy as np
 
 from panto_doe.model.builder import Builder
-from panto_doe.model.catenary import CATENARY_KINDS, ColumnReader, ContactPoint
-from panto_doe.model.pantographs import PANTOGRAPH_KINDS
+from panto_doe.model.catenary import CATENARY_KINDS
+from panto_doe.model.interface import ColumnReader, ContactPoint
+from panto_doe.model.pantograph import PANTOGRAPH_KINDS
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import FORCE_BACKENDS, RunConditions
 
@@ -146,9 +147,11 @@ def build_model(
     if backend not in FORCE_BACKENDS:
         raise ValueError(f"unknown force backend {backend!r}")
     run = run.resolved(parameters.catenary_kind)
-    b = Builder(parameters, run, backend)
+    b = Builder(run, backend)
     offsets = (0.0, *(-float(d) for d in run.trailing_pantographs_m))
-    contacts, columns = PANTOGRAPH_KINDS[parameters.pantograph_kind].add(b, offsets)
+    pantograph = PANTOGRAPH_KINDS[parameters.pantograph_kind]
+    groups = {name: parameters.groups[name] for name in pantograph.groups}
+    contacts, columns = pantograph.add(b, groups, offsets)
     kind = CATENARY_KINDS[parameters.catenary_kind]
     behind = max(0.0, *(-c.x0_m for c in contacts))
     start = kind.start_position_m(parameters.catenary, behind)

@@ -16,21 +16,24 @@ from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.forces import MathNamespace, math_namespace
 
 if TYPE_CHECKING:
-    from panto_doe.model.parameters import Parameters
     from panto_doe.model.run import RunConditions
 
 GRAVITY_M_PER_S2 = 9.81
 
 
 class Builder:
-    """Adds items to one Exudyn system; one instance per build (pantograph and catenary)."""
+    """Adds items to one Exudyn system; one instance per build (pantograph and catenary).
 
-    def __init__(self, parameters: Parameters, run: RunConditions, force_backend: str) -> None:
+    It holds the run conditions and the force backend, no parameters: each component is
+    handed its own parameter block.
+    """
+
+    def __init__(self, run: RunConditions, force_backend: str) -> None:
         exu = load_exudyn()
         from exudyn import itemInterface as ii
 
         self.exu, self.ii = exu, ii
-        self.p, self.run, self.backend = parameters, run, force_backend
+        self.run, self.backend = run, force_backend
         self.SC = exu.SystemContainer()
         self.mbs = self.SC.AddSystem()
         self.node_type = getattr(exu.NodeType, run.rotation_node)

@@ -8,18 +8,19 @@ parameters without importing the loader.
 
 from __future__ import annotations
 
-from dataclasses import field
+from dataclasses import MISSING, field
 from typing import Any
 
 
-def nonneg() -> Any:
-    """A finite number >= 0."""
-    return field(metadata={"min": 0.0, "strict": False})
+def nonneg(default: Any = MISSING) -> Any:
+    """A finite number >= 0 (``default``: the value of a field a caller may leave out; a
+    parameter set gives every field all the same)."""
+    return field(default=default, metadata={"min": 0.0, "strict": False})
 
 
-def positive() -> Any:
-    """A finite number > 0."""
-    return field(metadata={"min": 0.0, "strict": True})
+def positive(default: Any = MISSING) -> Any:
+    """A finite number > 0 (``default`` as for :func:`nonneg`)."""
+    return field(default=default, metadata={"min": 0.0, "strict": True})
 
 
 def any_sign() -> Any:

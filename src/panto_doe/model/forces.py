@@ -17,7 +17,7 @@ Head-suspension law (Larsson & Drugge, Fig. 4 and text; extensions are off at 0)
 -------------------------------------------------------------------------------------
 ``suspension_force(m, z, zdot, p)`` with compression ``z`` [m] counted from the preloaded
 top position (z = 0 at the top stop, z > 0 compressed), ``zdot = dz/dt`` [m/s] and ``p``
-any object with the attributes of :class:`panto_doe.model.pantograph.HeadSuspension`
+any object with the attributes of :class:`panto_doe.model.suspension.HeadSuspension`
 returns the force [N] the suspension exerts on the strip, positive upwards::
 
     F = P + K z + (K_B - K) r_e(z - S)                   preload, piecewise-linear spring

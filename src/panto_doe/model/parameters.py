@@ -31,7 +31,7 @@ import yaml
 from panto_doe import resources
 from panto_doe.errors import InputError, nearest
 from panto_doe.model.catenary import CATENARY_KINDS, DEFAULT_KIND
-from panto_doe.model.pantographs import PANTOGRAPH_KINDS
+from panto_doe.model.pantograph import PANTOGRAPH_KINDS
 from panto_doe.yamlsource import load_yaml
 
 PARAMETER_SET_DIR = resources.parameter_set_dir()

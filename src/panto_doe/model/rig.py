@@ -37,70 +37,9 @@ import numpy as np
 
 from panto_doe.model.exudyn_loader import load_exudyn
 from panto_doe.model.forces import PYTHON_MATH, suspension_force
+from panto_doe.model.suspension import HeadSuspension
 
 RIG_FIELDS: tuple[str, ...] = ("mass_kg", "static_load_N", "initial_compression_m")
-
-
-@dataclass(frozen=True)
-class RigSuspension:
-    """One head suspension on the rig (names as ``head_suspension.*`` of a parameter set).
-
-    The defaults of the optional fields are rig choices, not values of the paper:
-    ``friction_regularisation_velocity_m_per_s = 1e-4`` (assumed: 96 % of F at 0.2 mm/s,
-    a hundredth of the rig's peak velocities, so the tanh law follows Coulomb friction that
-    other tools may model exactly), ``end_stop_smoothing_m = 2e-5`` (assumed: the rig's
-    definition has a sharp kink at S; rounded over ±0.02 mm the force differs from it by at
-    most (K_B − K)·e/4 ≈ 0.03 N, while the pantograph's ±0.2 mm
-    (data/model_assumptions.md) would differ by 0.33 N — the one-DOF rig's Newton iteration
-    converges on the sharper kink),
-    ``top_stop_stiffness_N_per_m = 1e7`` (assumed: "stiff" — 10⁴ × K of Larsson & Drugge Table 1, a
-    penetration of ≈ 0.1 mm at 0.5 m/s with 0.8 kg, so the stop acts as rigid and elastic).
-    """
-
-    preload_N: float
-    stiffness_N_per_m: float
-    end_stop_distance_m: float
-    end_stop_stiffness_N_per_m: float
-    viscous_damping_Ns_per_m: float
-    friction_N: float
-    friction_regularisation_velocity_m_per_s: float = 1e-4
-    end_stop_smoothing_m: float = 2e-5
-    top_stop_stiffness_N_per_m: float = 1e7
-    progressive_stiffness_N_per_m3: float = 0.0
-    quadratic_damping_Ns2_per_m2: float = 0.0
-
-    def with_values(self, values: dict[str, float]) -> RigSuspension:
-        """Copy with some fields replaced (unknown names raise KeyError)."""
-        unknown = set(values) - {f.name for f in dataclasses.fields(self)}
-        if unknown:
-            raise KeyError(f"unknown suspension fields {sorted(unknown)}")
-        return dataclasses.replace(self, **{k: float(v) for k, v in values.items()})
-
-    def to_dict(self) -> dict[str, float]:
-        """All fields as a plain dict."""
-        return dataclasses.asdict(self)
-
-    def law(self) -> RigSuspension:
-        """Parameters as :func:`suspension_force` reads them (see :func:`end_stop_stiffness`)."""
-        kb = end_stop_stiffness(self.end_stop_stiffness_N_per_m, self.stiffness_N_per_m)
-        return dataclasses.replace(self, end_stop_stiffness_N_per_m=kb)
-
-
-def end_stop_stiffness(end_stop_stiffness_N_per_m: float, stiffness_N_per_m: float) -> float:
-    """The stiffness beyond the end stop as the force law reads it: K_B = 0 in a rig or
-    experiment file means "no separate end stop", i.e. the spring K goes on past S."""
-    return end_stop_stiffness_N_per_m if end_stop_stiffness_N_per_m != 0.0 else stiffness_N_per_m
-
-
-#: Fields of the experiment file's ``suspension:`` block: those of :class:`RigSuspension`
-#: without a default (the same names as ``head_suspension.*``,
-#: tests/model/test_parameters.py), and the optional law options (0 = off for the last two).
-SUSPENSION_FIELDS: tuple[str, ...] = tuple(
-    f.name for f in dataclasses.fields(RigSuspension) if f.default is dataclasses.MISSING
-)
-OPTIONAL_SUSPENSION_FIELDS: tuple[str, ...] = tuple(
-    f.name for f in dataclasses.fields(RigSuspension) if f.default is not dataclasses.MISSING
-)
 
 
 @dataclass(frozen=True)
@@ -133,7 +72,7 @@ def _stored_sensor(r: _Rig, sensor_type: Any, variable: str, **item: int) -> int
 
 
 def _build_rig(
-    susp: RigSuspension, rig: RigConditions, step_s: float, end_time_s: float, rho: float
+    susp: HeadSuspension, rig: RigConditions, step_s: float, end_time_s: float, rho: float
 ):
     """Exudyn system: a Mass1D on a coordinate spring-damper carrying the suspension law."""
     exu = load_exudyn()
@@ -171,7 +110,7 @@ def _build_rig(
 
 
 def simulate_free_decay(
-    susp: RigSuspension, rig: RigConditions, time_s: np.ndarray, step_s: float = 1e-4
+    susp: HeadSuspension, rig: RigConditions, time_s: np.ndarray, step_s: float = 1e-4
 ) -> np.ndarray:
     """Free decay in Exudyn: compression [m] at ``time_s`` (release from rest at t = 0).
 
@@ -189,7 +128,7 @@ def simulate_free_decay(
 
 
 def simulate_force_displacement(
-    susp: RigSuspension,
+    susp: HeadSuspension,
     rig: RigConditions,
     time_s: np.ndarray,
     displacement_m: np.ndarray,

@@ -66,7 +66,7 @@ class SimulationResult:
         pole), ``contact_force_{front,rear,total}_N``, ``travel_{front,rear}_{left,right}_m``
         (suspension compression from the top stop), ``suspension_force_..._N``,
         ``strip_height_{front,rear}_m``, ``strip_acceleration_{front,rear}_m_per_s2``
-        (:func:`~panto_doe.model.pantograph.strip_acceleration_column`), ``head_height_m``
+        (:func:`~panto_doe.model.pantograph.wbl88.strip_acceleration_column`), ``head_height_m``
         and ``frame_damper_force_N`` (full configuration), ``catenary_w_{front,rear}_m``.
     metrics : dict
         ``{"total"|"front"|"rear": {statistic: value}, "sum_std_N": float}``.

@@ -9,9 +9,10 @@ cross-field checks, and how it adds itself to an Exudyn system — and one line 
 - ``fe`` (:mod:`.fe`): contact and messenger wire as tensioned Euler–Bernoulli beams,
   tension-only droppers, steady arms, supports (finite elements, EN 50318-type).
 
-The interface (:class:`CatenaryKind`): the pantograph builder hands the catenary one
-:class:`ContactPoint` per collector strip (a coordinate marker measuring the contact point's
-absolute height, its position along the line at t = 0, its static force); the catenary adds
+The interface (:class:`panto_doe.model.interface.CatenaryKind`): the pantograph builder
+hands the catenary one :class:`~panto_doe.model.interface.ContactPoint` per collector strip
+(a coordinate marker measuring the contact point's absolute height, its position along the
+line at t = 0, its static force); the catenary adds
 its items, the contact elements and their sensors, and returns a reader of its time-series
 columns (``contact_force_{name}_N`` for every contact point plus its own columns).
 """
@@ -19,9 +20,9 @@ columns (``contact_force_{name}_N`` for every contact point plus its own columns
 from __future__ import annotations
 
 from panto_doe.model.catenary import fe, lumped
-from panto_doe.model.catenary.interface import CatenaryKind, ColumnReader, ContactPoint
+from panto_doe.model.interface import CatenaryKind
 
 CATENARY_KINDS: dict[str, CatenaryKind] = {k.name: k for k in (lumped.KIND, fe.KIND)}
 DEFAULT_KIND = "lumped"  # the paper's model, and the kind of a block without ``model:``
 
-__all__ = ["CATENARY_KINDS", "DEFAULT_KIND", "CatenaryKind", "ColumnReader", "ContactPoint"]
+__all__ = ["CATENARY_KINDS", "DEFAULT_KIND"]

@@ -46,7 +46,6 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from panto_doe.errors import InputError
-from panto_doe.model.catenary.interface import CatenaryKind, ColumnReader, ContactPoint
 from panto_doe.model.fields import nonneg, positive, positive_list
 from panto_doe.model.forces import (
     PYTHON_MATH,
@@ -55,6 +54,7 @@ from panto_doe.model.forces import (
     contact_penetration_m,
     smooth_ramp,
 )
+from panto_doe.model.interface import CatenaryKind, ColumnReader, ContactPoint
 
 if TYPE_CHECKING:
     import scipy.sparse as sp

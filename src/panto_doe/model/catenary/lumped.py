@@ -44,7 +44,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from panto_doe.model.catenary.interface import CatenaryKind, ColumnReader, ContactPoint
 from panto_doe.model.fields import any_sign, nonneg, positive
 from panto_doe.model.forces import (
     PYTHON_MATH,
@@ -52,6 +51,7 @@ from panto_doe.model.forces import (
     contact_force,
     contact_penetration_m,
 )
+from panto_doe.model.interface import CatenaryKind, ColumnReader, ContactPoint
 
 if TYPE_CHECKING:
     from panto_doe.model.builder import Builder

@@ -17,12 +17,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-from panto_doe.model.catenary.interface import ColumnReader, ContactPoint, PantographKind
 from panto_doe.model.fields import any_sign, nonneg_list, positive, positive_list
+from panto_doe.model.interface import ColumnReader, ContactPoint, PantographKind
 
 if TYPE_CHECKING:
     from panto_doe.model.builder import Builder
 
+GROUP = "lumped_pantograph"  # the kind's parameter group
 LEVEL_SPACING_M = 0.5  # drawing only: built heights of the masses below the head
 
 
@@ -52,9 +53,12 @@ def contact_force_N(p: LumpedMassPantograph, speed_kmh: float) -> float:
     return p.static_force_N + p.aero_uplift_coefficient_N_per_kmh2 * speed_kmh**2
 
 
-def add(b: Builder, x_offsets_m: tuple[float, ...]) -> tuple[list[ContactPoint], ColumnReader]:
-    """Build one pantograph per ``x_offsets_m`` entry (head-centre offsets along the line)."""
-    p: LumpedMassPantograph = b.p.lumped_pantograph
+def add(
+    b: Builder, groups: dict[str, Any], x_offsets_m: tuple[float, ...]
+) -> tuple[list[ContactPoint], ColumnReader]:
+    """Build one pantograph per ``x_offsets_m`` entry (head-centre offsets along the line);
+    ``groups``: the kind's one group, ``lumped_pantograph``."""
+    p: LumpedMassPantograph = groups[GROUP]
     force = contact_force_N(p, b.run.speed_kmh)
     contacts = []
     for index, x0 in enumerate(x_offsets_m):
@@ -102,6 +106,4 @@ def _add_one(
     )
 
 
-KIND = PantographKind(
-    name="lumped_mass", groups={"lumped_pantograph": LumpedMassPantograph}, add=add
-)
+KIND = PantographKind(name="lumped_mass", groups={GROUP: LumpedMassPantograph}, add=add)

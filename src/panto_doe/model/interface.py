@@ -1,4 +1,12 @@
-"""The interface between a pantograph builder and a catenary kind (see the package doc)."""
+"""The contracts of the model's kinds: what a pantograph kind and a catenary kind declare.
+
+A kind is one module that declares a ``KIND`` (:class:`PantographKind` in
+:mod:`panto_doe.model.pantograph`, :class:`CatenaryKind` in :mod:`panto_doe.model.catenary`)
+and one line in its package's registry. Each kind is handed its own parameter block. The
+pantograph adds its bodies and returns one :class:`ContactPoint` per collector strip; the
+catenary adds itself under those points; both return a :data:`ColumnReader` of their
+time-series columns. A leaf: it imports nothing of the model.
+"""
 
 from __future__ import annotations
 
@@ -89,10 +97,11 @@ class PantographKind:
     groups : dict
         Its parameter groups: group name → frozen dataclass.
     add : callable
-        ``add(builder, head_offsets_m) -> (contact points, ColumnReader)``: one pantograph
-        per head-centre offset along the line.
+        ``add(builder, groups, head_offsets_m) -> (contact points, ColumnReader)``: one
+        pantograph per head-centre offset along the line; ``groups`` holds the kind's own
+        groups only, by name (instances of :attr:`groups`).
     """
 
     name: str
     groups: dict[str, type]
-    add: Callable[[Any, tuple[float, ...]], tuple[list[ContactPoint], ColumnReader]]
+    add: Callable[[Any, dict[str, Any], tuple[float, ...]], tuple[list[ContactPoint], ColumnReader]]

@@ -20,14 +20,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
+from panto_doe.model.pantograph.wbl88_groups import Frame
 from panto_doe.model.roots import find_root
-
-if TYPE_CHECKING:
-    from panto_doe.model.pantograph import Frame
 
 
 @dataclass(frozen=True)

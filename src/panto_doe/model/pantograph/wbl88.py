@@ -8,7 +8,8 @@ levelling link from the lower arm (G) to the head (H) (spherical + universal), f
 collector strips, each guided on the head in heave and roll (generic joint) and held at its
 left and right end by a head suspension (:func:`panto_doe.model.forces.suspension_force`
 through a ``MarkerBodiesRelativeTranslationCoordinate`` + ``CoordinateSpringDamper`` user
-function). Geometry: :mod:`panto_doe.model.geometry`.
+function). Geometry: :mod:`.wbl88_geometry`; parameter groups: :mod:`.wbl88_groups`,
+:class:`panto_doe.model.suspension.HeadSuspension`.
 
 Forces on the frame (the paper's Table 1): the frame damper C_F (and optional frame friction) acts
 between the base and the lower arm at ``frame.damper_lever_arm_m`` from the base hinge, on the
@@ -46,79 +47,17 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from panto_doe.model.builder import GRAVITY_M_PER_S2, Builder
-from panto_doe.model.catenary import ColumnReader, ContactPoint
-from panto_doe.model.catenary.interface import PantographKind
-from panto_doe.model.fields import any_sign, nonneg, positive
 from panto_doe.model.forces import NUMPY_MATH, MathNamespace, frame_force, suspension_force
-from panto_doe.model.geometry import FrameGeometry, frame_geometry
+from panto_doe.model.interface import ColumnReader, ContactPoint, PantographKind
+from panto_doe.model.pantograph.wbl88_geometry import FrameGeometry, frame_geometry
+from panto_doe.model.pantograph.wbl88_groups import Frame, Head
 from panto_doe.model.roots import find_root
-
-if TYPE_CHECKING:
-    from panto_doe.model.parameters import Parameters
-
-
-@dataclass(frozen=True)
-class HeadSuspension:
-    """One head suspension (leaf spring + link) between head frame and strip (paper, Fig. 3-4).
-
-    Force law: :func:`panto_doe.model.forces.suspension_force`.
-    """
-
-    preload_N: float = nonneg()
-    stiffness_N_per_m: float = nonneg()
-    end_stop_distance_m: float = positive()
-    end_stop_stiffness_N_per_m: float = nonneg()
-    viscous_damping_Ns_per_m: float = nonneg()
-    friction_N: float = nonneg()
-    friction_regularisation_velocity_m_per_s: float = positive()
-    end_stop_smoothing_m: float = positive()
-    progressive_stiffness_N_per_m3: float = nonneg()
-    quadratic_damping_Ns2_per_m2: float = nonneg()
-    top_stop_stiffness_N_per_m: float = positive()
-
-
-@dataclass(frozen=True)
-class Frame:
-    """Frame (lower arm, upper arm, coupling rod, head-levelling link) and its forces."""
-
-    frame_damping_Ns_per_m: float = nonneg()
-    static_uplift_N: float = nonneg()
-    aero_uplift_coefficient_N_per_kmh2: float = any_sign()
-    friction_N: float = nonneg()
-    friction_regularisation_velocity_m_per_s: float = positive()
-    damper_lever_arm_m: float = positive()
-    lower_arm_length_m: float = positive()
-    lower_arm_mass_kg: float = positive()
-    lower_arm_working_angle_deg: float = any_sign()
-    upper_arm_length_m: float = positive()
-    upper_arm_mass_kg: float = positive()
-    upper_arm_extension_m: float = positive()
-    coupling_rod_base_z_m: float = any_sign()
-    coupling_rod_mass_kg: float = positive()
-    levelling_link_head_drop_m: float = positive()
-    levelling_link_mass_kg: float = positive()
-    arm_lateral_width_m: float = positive()
-
-
-@dataclass(frozen=True)
-class Head:
-    """Head frame and the two collector strips."""
-
-    mass_kg: float = positive()
-    roll_inertia_kgm2: float = positive()
-    pitch_inertia_kgm2: float = positive()
-    yaw_inertia_kgm2: float = positive()
-    strip_spacing_m: float = positive()
-    strip_mass_kg: float = positive()
-    strip_length_m: float = positive()
-    suspension_lateral_offset_m: float = positive()
-    strip_height_above_pivot_m: float = positive()
-
+from panto_doe.model.suspension import HeadSuspension
 
 STRIPS = ("front", "rear")
 SIDES = ("left", "right")
@@ -133,6 +72,15 @@ def strip_acceleration_column(strip: str) -> str:
 
 
 @dataclass(frozen=True)
+class Wbl88:
+    """The WBL88's parameter groups, as the kind is handed them."""
+
+    head_suspension: HeadSuspension
+    frame: Frame
+    head: Head
+
+
+@dataclass(frozen=True)
 class StaticState:
     """Static equilibrium of the pantograph used as initial state (per strip, stagger ignored)."""
 
@@ -141,18 +89,19 @@ class StaticState:
     uplift_force_N: float
 
 
-def static_state(parameters: Parameters, speed_kmh: float) -> StaticState:
+def static_state(groups: Wbl88, speed_kmh: float) -> StaticState:
     """Static contact force per strip, suspension compression and contact penetration."""
-    fr, hd, hs = parameters.frame, parameters.head, parameters.head_suspension
-    total = fr.static_uplift_N + fr.aero_uplift_coefficient_N_per_kmh2 * speed_kmh**2
+    frame, head, suspension = groups.frame, groups.head, groups.head_suspension
+    total = frame.static_uplift_N + frame.aero_uplift_coefficient_N_per_kmh2 * speed_kmh**2
     per_strip = 0.5 * total
-    strip_weight = hd.strip_mass_kg * GRAVITY_M_PER_S2
+    strip_weight = head.strip_mass_kg * GRAVITY_M_PER_S2
 
     def residual(z: float) -> float:
-        return float(2.0 * suspension_force(NUMPY_MATH, z, 0.0, hs) - per_strip - strip_weight)
+        force = suspension_force(NUMPY_MATH, z, 0.0, suspension)
+        return float(2.0 * force - per_strip - strip_weight)
 
     compression = find_root(residual, -0.01, 0.5, xtol=1e-13)
-    uplift = total + GRAVITY_M_PER_S2 * (hd.mass_kg + 2.0 * hd.strip_mass_kg)
+    uplift = total + GRAVITY_M_PER_S2 * (head.mass_kg + 2.0 * head.strip_mass_kg)
     return StaticState(per_strip, compression, uplift)
 
 
@@ -175,26 +124,28 @@ def _box_inertia(mass: float, length: float, width: float, thickness: float) -> 
     )
 
 
-def _suspension_law(hs: Any) -> Callable[..., Any]:
+def _suspension_law(suspension: HeadSuspension) -> Callable[..., Any]:
     """CoordinateSpringDamper law: u = strip rise above its top-stop position, f = −F_susp."""
 
     def law(m: MathNamespace, t: Any, u: Any, v: Any, offset: Any) -> Any:
-        return -suspension_force(m, offset - u, -v, hs)
+        return -suspension_force(m, offset - u, -v, suspension)
 
     return law
 
 
-def _frame_law(fp: Any) -> Callable[..., Any]:
+def _frame_law(frame: Frame) -> Callable[..., Any]:
     def law(m: MathNamespace, t: Any, u: Any, v: Any, offset: Any) -> Any:
-        return frame_force(m, v, fp)
+        return frame_force(m, v, frame)
 
     return law
 
 
-def _add_frame(b: Builder, g: FrameGeometry, prefix: str, dx_m: float) -> tuple[Any, np.ndarray]:
+def _add_frame(
+    b: Builder, groups: Wbl88, g: FrameGeometry, prefix: str, dx_m: float
+) -> tuple[Any, np.ndarray]:
     """Frame bodies and joints, shifted ``dx_m`` along the line, names prefixed ``prefix``;
     returns the head body and the head-pivot position E (3D)."""
-    fr, hd = b.p.frame, b.p.head
+    fr, hd = groups.frame, groups.head
     shift = np.array([dx_m, 0.0, 0.0])
     A, B, E, D, A2, G, H = (_xz(pt) + shift for pt in (g.A, g.B, g.E, g.D, g.A2, g.G, g.H))
     width, tube = fr.arm_lateral_width_m, 0.05
@@ -270,6 +221,7 @@ def _add_frame(b: Builder, g: FrameGeometry, prefix: str, dx_m: float) -> tuple[
 
 def _add_strip(
     b: Builder,
+    groups: Wbl88,
     name: str,
     carrier: Any,
     carrier_origin: np.ndarray,
@@ -282,7 +234,7 @@ def _add_strip(
     ``carrier`` is the head (full) or the ground (reduced), ``carrier_origin`` its reference
     position, ``pivot`` the head-pivot point E the strips are placed from.
     """
-    hd, hs = b.p.head, b.p.head_suspension
+    hd, hs = groups.head, groups.head_suspension
     st = static
     reduced = b.run.configuration == "reduced"
     top = pivot + np.array([x_offset_m, 0.0, hd.strip_height_above_pivot_m])
@@ -346,34 +298,40 @@ def _add_strip(
     )
 
 
-def add(b: Builder, x_offsets_m: tuple[float, ...]) -> tuple[list[ContactPoint], ColumnReader]:
+def add(
+    b: Builder, groups: dict[str, Any], x_offsets_m: tuple[float, ...]
+) -> tuple[list[ContactPoint], ColumnReader]:
     """Build one WBL88 pantograph per head-centre offset along the line; its contact points.
 
-    ``full``: the 3D frame, head, strips (front strip half the strip spacing ahead of the head
-    centre); ``reduced``: the strips on a head locked to ground. One pantograph keeps the
-    plain names (``front``, ``rear``); several are prefixed ``p1_``, ``p2_``, ….
+    ``groups``: the kind's groups by name (:data:`KIND`). ``full``: the 3D frame, head,
+    strips (front strip half the strip spacing ahead of the head centre); ``reduced``: the
+    strips on a head locked to ground. One pantograph keeps the plain names (``front``,
+    ``rear``); several are prefixed ``p1_``, ``p2_``, ….
     """
-    static = static_state(b.p, b.run.speed_kmh)
+    wbl88 = Wbl88(**groups)
+    static = static_state(wbl88, b.run.speed_kmh)
     prefixes = [""] if len(x_offsets_m) == 1 else [f"p{i + 1}_" for i in range(len(x_offsets_m))]
     contacts: list[ContactPoint] = []
     for prefix, dx in zip(prefixes, x_offsets_m, strict=True):
-        contacts += _add_one(b, static, prefix, float(dx))
+        contacts += _add_one(b, wbl88, static, prefix, float(dx))
     return contacts, _column_reader(prefixes)
 
 
-def _add_one(b: Builder, static: StaticState, prefix: str, dx_m: float) -> list[ContactPoint]:
+def _add_one(
+    b: Builder, groups: Wbl88, static: StaticState, prefix: str, dx_m: float
+) -> list[ContactPoint]:
     if b.run.configuration == "full":
-        geometry = frame_geometry(b.p.frame)
-        head, E = _add_frame(b, geometry, prefix, dx_m)
+        geometry = frame_geometry(groups.frame)
+        head, E = _add_frame(b, groups, geometry, prefix, dx_m)
         b.mbs.CreateForce(itemNumber=head, loadVector=[0.0, 0.0, static.uplift_force_N])
         b.sensor_body(prefix + "head_position", head)
         b.drawing.setdefault("geometry", geometry)
     else:
         head, E = b.ground, np.array([dx_m, 0.0, REDUCED_PIVOT_HEIGHT_M])
     origin = E if b.run.configuration == "full" else np.zeros(3)
-    half = 0.5 * b.p.head.strip_spacing_m
+    half = 0.5 * groups.head.strip_spacing_m
     contacts = [
-        _add_strip(b, prefix + strip, head, origin, E, sign * half, static)
+        _add_strip(b, groups, prefix + strip, head, origin, E, sign * half, static)
         for strip, sign in zip(STRIPS, (1.0, -1.0), strict=True)
     ]
     return [dataclasses.replace(c, x0_m=c.x0_m + dx_m, head_offset_m=dx_m) for c in contacts]
