@@ -164,6 +164,247 @@ def _lenth_label(abs_effect: float, lenth: LenthResult) -> str:
     return "not shown active"
 
 
+@dataclass(frozen=True)
+class VerdictDecision:
+    """What the decision rule found for one response (no table, no words).
+
+    Attributes
+    ----------
+    terms
+        The effects table, largest |effect| first.
+    anova
+        The ANOVA the rule read (an empty one when none could be fitted).
+    rule
+        ``"lenth"``, ``"pooled anova"`` or ``"anova"``.
+    active
+        Terms the verdict calls active.
+    lenth_active, anova_significant
+        Terms beyond Lenth's ME; terms with ANOVA p < α.
+    anova_labels
+        Each term's ANOVA label (significant, not significant, pooled into error, —).
+    flagged
+        Pooled terms that failed the pooling check (rows of :func:`pooling_check`).
+    has_own_error, pooled_anova, sparsity_fails
+        The ANOVA's error has df of its own; it pooled by order; Lenth's ME exceeds the
+        largest |effect|.
+    alpha
+        Level of the verdict.
+    """
+
+    terms: pd.DataFrame
+    anova: AnovaResult
+    rule: str
+    active: list[str]
+    lenth_active: list[str]
+    anova_significant: list[str]
+    anova_labels: dict[str, str]
+    flagged: list[dict[str, float | str]]
+    has_own_error: bool
+    pooled_anova: bool
+    sparsity_fails: bool
+    alpha: float
+
+
+def decide_verdicts(
+    effects: EffectsResult, lenth: LenthResult, anova: AnovaResult | None, alpha: float = 0.05
+) -> VerdictDecision:
+    """The decision rule (see the module docstring): which test gives the verdict, and the
+    terms it calls active; ``anova`` None when no ANOVA could be fitted."""
+    if anova is None:
+        anova = _no_anova()
+    table = effects.table.sort_values("abs_effect", ascending=False).reset_index(drop=True)
+    anova_p = dict(zip(anova.table["term"], anova.table["p"], strict=True))
+    pooled = set(anova.pooled_terms)
+
+    def anova_label(term: str) -> str:
+        if term in pooled:
+            return "pooled into error"
+        p = anova_p.get(term, math.nan)
+        if not np.isfinite(p):
+            return "—"
+        return "significant" if p < alpha else "not significant"
+
+    labels = {t: anova_label(t) for t in table["term"]}
+    flagged = [c for c in pooling_check(effects, anova, alpha) if c["flagged"]]
+    has_own_error = anova.pooling_rule.startswith("none") and anova.df_resid >= 1
+    pooled_anova = bool(pooled) and anova.pooling_rule.startswith("order")
+    lenth_active = table.loc[table["abs_effect"] > lenth.me, "term"].tolist()
+    anova_significant = [t for t in table["term"] if labels[t] == "significant"]
+    if has_own_error:
+        rule, active = "anova", anova_significant
+    elif pooled_anova and not flagged:
+        rule, active = "pooled anova", anova_significant
+    else:
+        rule, active = "lenth", lenth_active
+    return VerdictDecision(
+        terms=table,
+        anova=anova,
+        rule=rule,
+        active=active,
+        lenth_active=lenth_active,
+        anova_significant=anova_significant,
+        anova_labels=labels,
+        flagged=flagged,
+        has_own_error=has_own_error,
+        pooled_anova=pooled_anova,
+        sparsity_fails=lenth.me > float(table["abs_effect"].max()),
+        alpha=alpha,
+    )
+
+
+def verdict_table(
+    decision: VerdictDecision,
+    effects: EffectsResult,
+    lenth: LenthResult,
+    max_alias_order: int | None = 2,
+) -> pd.DataFrame:
+    """One row per term (columns :data:`VERDICT_COLUMNS`), largest |effect| first: its
+    contrast's share of the sum of squares, Lenth's t and p, both tests' labels, the
+    verdict."""
+    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+
+    table, anova = decision.terms, decision.anova
+    data = effects.data
+    y = data[effects.response].to_numpy(dtype=float)
+    yc = y - y.mean()
+    coded = data[list(effects.factors)].astype(float)
+    columns = model_matrix(coded, table["term"].tolist(), intercept=False)
+    contrast_ss = [
+        float((columns[t].to_numpy() @ yc) ** 2 / (columns[t].to_numpy() @ columns[t].to_numpy()))
+        for t in table["term"]
+    ]
+    total_ss = float(yc @ yc)
+    lenth_t = table["abs_effect"].to_numpy() / lenth.pse
+    anova_p = dict(zip(anova.table["term"], anova.table["p"], strict=True))
+    lenth_labels = [_lenth_label(a, lenth) for a in table["abs_effect"]]
+    if decision.rule == "lenth":
+        labels = lenth_labels
+    else:
+        labels = ["active" if t in decision.active else "not active" for t in table["term"]]
+    return pd.DataFrame(
+        {
+            "term": table["term"],
+            "aliases": [
+                short_aliases(a, max_alias_order)
+                for a in table.get("aliases", pd.Series([""] * len(table))).fillna("")
+            ],
+            "effect": table["effect"],
+            "abs_effect": table["abs_effect"],
+            "contrast_ss": contrast_ss,
+            "ss_share": [ss / total_ss if total_ss > 0 else math.nan for ss in contrast_ss],
+            "lenth_t": lenth_t,
+            "lenth_p": 2.0 * stats.t.sf(lenth_t, lenth.df),
+            "lenth": lenth_labels,
+            "anova": [decision.anova_labels[t] for t in table["term"]],
+            "anova_p": [anova_p.get(t, math.nan) for t in table["term"]],
+            "verdict": labels,
+        },
+        columns=VERDICT_COLUMNS,
+    )
+
+
+def _rule_text(decision: VerdictDecision, lenth: LenthResult, unit: str | None) -> str:
+    anova, alpha = decision.anova, decision.alpha
+    if decision.rule == "anova":
+        lof = anova.table.loc[anova.table["term"] == "Lack of fit", "p"]
+        text = (
+            f"ANOVA against an error with its own {anova.df_resid:g} df (replicates or centre "
+            f"points): a term is active when p < {alpha:g}"
+        )
+        if not lof.empty:
+            text += f"; lack of fit against pure error p = {float(lof.iloc[0]):.3g}"
+        return text
+    if decision.rule == "pooled anova":
+        return (
+            f"pooled ANOVA ({anova.pooling_rule}; {anova.df_resid:g} df), used because every "
+            f"pooled term passed the check against the others: a term is active when "
+            f"p < {alpha:g}"
+        )
+    return (
+        f"Lenth (1989) for an unreplicated design: a term is active when |effect| > ME = "
+        f"{_fmt(lenth.me, unit)} (α = {alpha:g}, {lenth.m} contrasts, d = {lenth.df:.3g}); "
+        f"beyond SME = {_fmt(lenth.sme, unit)} it is active simultaneously for all "
+        f"{lenth.m}"
+    )
+
+
+def _sparsity_sentence(decision: VerdictDecision, lenth: LenthResult, unit: str | None) -> str:
+    top, u = decision.terms.iloc[0], f" {unit}" if unit else ""
+    return (
+        f"Effect sparsity fails: Lenth's ME ({_fmt(lenth.me, unit)}) is larger than the "
+        f"largest effect ({top['term']}, {top['effect']:+.3g}{u}), so Lenth can call no "
+        "term active. Lenth's PSE assumes that most effects are noise; with many "
+        "mid-sized effects the median is inflated. This is not evidence that no factor "
+        "matters: replicate runs, or fewer terms (a smaller model), are needed to judge "
+        "them."
+    )
+
+
+def _flagged_sentence(decision: VerdictDecision, item: dict, unit: str | None) -> str:
+    table, u = decision.terms, f" {unit}" if unit else ""
+    term = str(item["term"])
+    effect = float(table.loc[table["term"] == term, "effect"].iloc[0])
+    return (
+        f"{term} (effect {effect:+.3g}{u}) was pooled into the ANOVA's error but is not "
+        f"noise: it carries {100 * float(item['share']):.0f} % of the error sum of squares "
+        f"(F = {float(item['F']):.3g} against the other pooled terms, p = "
+        f"{float(item['p']):.2g}). The residuals split by the sign of its column into two "
+        f"groups near ±{abs(effect) / 2:.3g}{u} (bimodal), and the ANOVA's p-values rest "
+        "on an error made mostly of this one term."
+    )
+
+
+def _reconciliation_sentence(
+    decision: VerdictDecision, lenth: LenthResult, n_runs: int, unit: str | None
+) -> str:
+    anova, alpha = decision.anova, decision.alpha
+    ms = anova.table.loc[anova.table["term"] == "Residual", "mean_sq"]
+    sigma = math.sqrt(float(ms.iloc[0])) if not ms.empty else math.nan
+    se = 2.0 * sigma / math.sqrt(n_runs)
+    agree = set(decision.lenth_active) == set(decision.anova_significant)
+    return (
+        f"Lenth's ME calls {_names(decision.lenth_active)} active; the ANOVA with "
+        f"{_names(sorted(set(anova.pooled_terms), key=str))} pooled into error "
+        f"({anova.df_resid:g} df, σ̂ = {_fmt(sigma, unit)}, standard error of an effect "
+        f"{_fmt(se, unit)}) gives p < {alpha:g} for {_names(decision.anova_significant)}. "
+        + (
+            "The two agree."
+            if agree
+            else "They differ because the ANOVA's error comes from the pooled terms "
+            f"alone, while Lenth's PSE ({_fmt(lenth.pse, unit)}) is a robust scale of "
+            f"all {lenth.m} effects."
+        )
+    )
+
+
+def verdict_sentences(
+    decision: VerdictDecision, lenth: LenthResult, n_runs: int, unit: str | None = None
+) -> tuple[str, list[str]]:
+    """The rule in one sentence, and the reasons in words: the sparsity and pooling checks,
+    the reconciliation of Lenth and the ANOVA, a fold-over suggestion, the rule."""
+    rule_text = _rule_text(decision, lenth, unit)
+    anova, rule = decision.anova, decision.rule
+    sentences = [_sparsity_sentence(decision, lenth, unit)] if decision.sparsity_fails else []
+    sentences += [_flagged_sentence(decision, item, unit) for item in decision.flagged]
+    if anova.pooled_terms and not decision.has_own_error:
+        sentences.append(_reconciliation_sentence(decision, lenth, n_runs, unit))
+    if rule == "lenth" and decision.pooled_anova and decision.flagged:
+        sentences.append(
+            "The verdict is Lenth's: the pooled ANOVA is shown but not used, because a pooled "
+            "term failed the check."
+        )
+    elif rule == "lenth" and anova.pooled_terms:
+        sentences.append(
+            "The verdict is Lenth's: the ANOVA pooled what Lenth calls inactive, so it adds "
+            "no independent test."
+        )
+    suggestion = fold_over_suggestion(decision.terms, decision.active)
+    if suggestion:
+        sentences.append(suggestion)
+    sentences.append(f"Verdict rule: {rule_text}.")
+    return rule_text, sentences
+
+
 def term_verdicts(
     effects: EffectsResult,
     lenth: LenthResult,
@@ -173,7 +414,9 @@ def term_verdicts(
     unit: str | None = None,
     max_alias_order: int | None = 2,
 ) -> Verdicts:
-    """Verdict per term, the rule that produced it, and the reasons in words.
+    """Verdict per term, the rule that produced it, and the reasons in words: the decision
+    (:func:`decide_verdicts`), its table (:func:`verdict_table`) and its prose
+    (:func:`verdict_sentences`).
 
     Parameters
     ----------
@@ -188,153 +431,9 @@ def term_verdicts(
         Longest alias word shown in the table (default 2: the aliases a screening verdict
         must name; the chains to 3-factor words are in ``alias_structure.csv``; None: all).
     """
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
-
-    if anova is None:
-        anova = _no_anova()
-    table = effects.table.sort_values("abs_effect", ascending=False).reset_index(drop=True)
-    data = effects.data
-    y = data[effects.response].to_numpy(dtype=float)
-    yc = y - y.mean()
-    coded = data[list(effects.factors)].astype(float)
-    columns = model_matrix(coded, table["term"].tolist(), intercept=False)
-    contrast_ss = [
-        float((columns[t].to_numpy() @ yc) ** 2 / (columns[t].to_numpy() @ columns[t].to_numpy()))
-        for t in table["term"]
-    ]
-    total_ss = float(yc @ yc)
-    lenth_t = table["abs_effect"].to_numpy() / lenth.pse
-    lenth_p = 2.0 * stats.t.sf(lenth_t, lenth.df)
-    anova_p = dict(zip(anova.table["term"], anova.table["p"], strict=True))
-    pooled = set(anova.pooled_terms)
-
-    def anova_label(term: str) -> str:
-        if term in pooled:
-            return "pooled into error"
-        p = anova_p.get(term, math.nan)
-        if not np.isfinite(p):
-            return "—"
-        return "significant" if p < alpha else "not significant"
-
-    check = pooling_check(effects, anova, alpha)
-    flagged = [c for c in check if c["flagged"]]
-    has_own_error = anova.pooling_rule.startswith("none") and anova.df_resid >= 1
-    pooled_anova = bool(pooled) and anova.pooling_rule.startswith("order")
-    largest = float(table["abs_effect"].max())
-    sparsity_fails = lenth.me > largest
-    lenth_active = table.loc[table["abs_effect"] > lenth.me, "term"].tolist()
-    anova_significant = [t for t in table["term"] if anova_label(t) == "significant"]
-    u = f" {unit}" if unit else ""
-    sentences: list[str] = []
-
-    if has_own_error:
-        rule = "anova"
-        lof = anova.table.loc[anova.table["term"] == "Lack of fit", "p"]
-        rule_text = (
-            f"ANOVA against an error with its own {anova.df_resid:g} df (replicates or centre "
-            f"points): a term is active when p < {alpha:g}"
-        )
-        if not lof.empty:
-            rule_text += f"; lack of fit against pure error p = {float(lof.iloc[0]):.3g}"
-        active = anova_significant
-    elif pooled_anova and not flagged:
-        rule = "pooled anova"
-        rule_text = (
-            f"pooled ANOVA ({anova.pooling_rule}; {anova.df_resid:g} df), used because every "
-            f"pooled term passed the check against the others: a term is active when "
-            f"p < {alpha:g}"
-        )
-        active = anova_significant
-    else:
-        rule = "lenth"
-        rule_text = (
-            f"Lenth (1989) for an unreplicated design: a term is active when |effect| > ME = "
-            f"{_fmt(lenth.me, unit)} (α = {alpha:g}, {lenth.m} contrasts, d = {lenth.df:.3g}); "
-            f"beyond SME = {_fmt(lenth.sme, unit)} it is active simultaneously for all "
-            f"{lenth.m}"
-        )
-        active = lenth_active
-
-    if sparsity_fails:
-        top = table.iloc[0]
-        sentences.append(
-            f"Effect sparsity fails: Lenth's ME ({_fmt(lenth.me, unit)}) is larger than the "
-            f"largest effect ({top['term']}, {top['effect']:+.3g}{u}), so Lenth can call no "
-            "term active. Lenth's PSE assumes that most effects are noise; with many "
-            "mid-sized effects the median is inflated. This is not evidence that no factor "
-            "matters: replicate runs, or fewer terms (a smaller model), are needed to judge "
-            "them."
-        )
-    for item in flagged:
-        term = str(item["term"])
-        effect = float(table.loc[table["term"] == term, "effect"].iloc[0])
-        sentences.append(
-            f"{term} (effect {effect:+.3g}{u}) was pooled into the ANOVA's error but is not "
-            f"noise: it carries {100 * float(item['share']):.0f} % of the error sum of squares "
-            f"(F = {float(item['F']):.3g} against the other pooled terms, p = "
-            f"{float(item['p']):.2g}). The residuals split by the sign of its column into two "
-            f"groups near ±{abs(effect) / 2:.3g}{u} (bimodal), and the ANOVA's p-values rest "
-            "on an error made mostly of this one term."
-        )
-    if anova.pooled_terms and not has_own_error:
-        ms = anova.table.loc[anova.table["term"] == "Residual", "mean_sq"]
-        sigma = math.sqrt(float(ms.iloc[0])) if not ms.empty else math.nan
-        se = 2.0 * sigma / math.sqrt(len(data))
-        agree = set(lenth_active) == set(anova_significant)
-        sentences.append(
-            f"Lenth's ME calls {_names(lenth_active)} active; the ANOVA with "
-            f"{_names(sorted(pooled, key=str))} pooled into error ({anova.df_resid:g} df, "
-            f"σ̂ = {_fmt(sigma, unit)}, standard error of an effect {_fmt(se, unit)}) gives "
-            f"p < {alpha:g} for {_names(anova_significant)}. "
-            + (
-                "The two agree."
-                if agree
-                else "They differ because the ANOVA's error comes from the pooled terms "
-                f"alone, while Lenth's PSE ({_fmt(lenth.pse, unit)}) is a robust scale of "
-                f"all {lenth.m} effects."
-            )
-        )
-    if rule == "lenth" and pooled_anova and flagged:
-        sentences.append(
-            "The verdict is Lenth's: the pooled ANOVA is shown but not used, because a pooled "
-            "term failed the check."
-        )
-    elif rule == "lenth" and anova.pooled_terms:
-        sentences.append(
-            "The verdict is Lenth's: the ANOVA pooled what Lenth calls inactive, so it adds "
-            "no independent test."
-        )
-    suggestion = fold_over_suggestion(table, active)
-    if suggestion:
-        sentences.append(suggestion)
-    sentences.append(f"Verdict rule: {rule_text}.")
-
-    labels = []
-    for term, abs_effect in zip(table["term"], table["abs_effect"], strict=True):
-        if rule == "lenth":
-            labels.append(_lenth_label(abs_effect, lenth))
-        else:
-            labels.append("active" if term in active else "not active")
-    verdict_table = pd.DataFrame(
-        {
-            "term": table["term"],
-            "aliases": [
-                short_aliases(a, max_alias_order)
-                for a in table.get("aliases", pd.Series([""] * len(table))).fillna("")
-            ],
-            "effect": table["effect"],
-            "abs_effect": table["abs_effect"],
-            "contrast_ss": contrast_ss,
-            "ss_share": [ss / total_ss if total_ss > 0 else math.nan for ss in contrast_ss],
-            "lenth_t": lenth_t,
-            "lenth_p": lenth_p,
-            "lenth": [_lenth_label(a, lenth) for a in table["abs_effect"]],
-            "anova": [anova_label(t) for t in table["term"]],
-            "anova_p": [anova_p.get(t, math.nan) for t in table["term"]],
-            "verdict": labels,
-        },
-        columns=VERDICT_COLUMNS,
-    )
+    decision = decide_verdicts(effects, lenth, anova, alpha)
+    table = verdict_table(decision, effects, lenth, max_alias_order)
+    rule_text, sentences = verdict_sentences(decision, lenth, len(effects.data), unit)
     flagged_out = [
         {
             "term": str(c["term"]),
@@ -342,9 +441,17 @@ def term_verdicts(
             "F": float(c["F"]),
             "p": float(c["p"]),
         }
-        for c in flagged
+        for c in decision.flagged
     ]
-    return Verdicts(verdict_table, rule, rule_text, sentences, sparsity_fails, flagged_out, active)
+    return Verdicts(
+        table,
+        decision.rule,
+        rule_text,
+        sentences,
+        decision.sparsity_fails,
+        flagged_out,
+        decision.active,
+    )
 
 
 def _no_anova() -> AnovaResult:
