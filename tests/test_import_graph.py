@@ -1,6 +1,7 @@
-"""The package-level import graph (docs/architecture.md, "Packages and their arrows"): every
-import of ``panto_doe`` (module- or function-level) follows an allowed arrow, the graph has no
-cycle, and a function-level import says why it is deferred."""
+"""The import graph (docs/architecture.md, "Packages and their arrows"): every import of
+``panto_doe`` (module- or function-level) follows an allowed arrow, neither the packages nor
+the files import each other in a cycle (deferred and type-only imports count), and a
+function-level import says why it is deferred."""
 
 from __future__ import annotations
 
@@ -32,6 +33,18 @@ ALLOWED = {
 DEFER_MARK = "deferred"
 #: Function-level imports left without a reason: none (the list may only shrink).
 PENDING_DEFERRED: set[tuple[str, str]] = set()
+#: File-level cycles left: the discrepancy experiment loader, its candidate check and the
+#: driven kind import one another (the driven split into a package by concern and the
+#: experiment-kind registry remove it; then this set is empty and stays so).
+KNOWN_CYCLES: set[frozenset[str]] = {
+    frozenset(
+        {
+            "panto_doe.discrepancy.candidates",
+            "panto_doe.discrepancy.driven",
+            "panto_doe.discrepancy.experiment",
+        }
+    )
+}
 
 
 def _package(path: Path) -> str:
@@ -114,6 +127,64 @@ def _cycle(graph: dict[str, set[str]]) -> list[str] | None:
     return None
 
 
+def _module_name(path: Path) -> str:
+    parts = list(path.relative_to(SOURCE.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _file_graph() -> dict[str, set[str]]:
+    """Module → the panto_doe modules it imports anywhere in the file (module level, in a
+    function, under ``TYPE_CHECKING``); ``from package import name`` counts as an import of
+    the module ``package.name`` when there is one, else of the package."""
+    paths = {_module_name(p): p for p in sorted(SOURCE.rglob("*.py"))}
+    graph: dict[str, set[str]] = {name: set() for name in paths}
+    for name, path in paths.items():
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                targets = [f"{node.module}.{alias.name}" for alias in node.names]
+                targets = [t if t in paths else node.module for t in targets]
+            elif isinstance(node, ast.Import):
+                targets = [alias.name for alias in node.names]
+            else:
+                continue
+            graph[name] |= {t for t in targets if t in paths and t != name}
+    return graph
+
+
+def _strongly_connected(graph: dict[str, set[str]]) -> list[frozenset[str]]:
+    """The components of more than one node (Tarjan's algorithm, iterative)."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    found: list[frozenset[str]] = []
+    for root in sorted(graph):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph[root])))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        while work:
+            node, edges = work[-1]
+            nxt = next(edges, None)
+            if nxt is not None:
+                if nxt not in index:
+                    index[nxt] = low[nxt] = len(index)
+                    stack.append(nxt)
+                    work.append((nxt, iter(sorted(graph[nxt]))))
+                elif nxt in stack:
+                    low[node] = min(low[node], index[nxt])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[node])
+            if low[node] == index[node]:
+                members = stack[stack.index(node) :]
+                del stack[stack.index(node) :]
+                if len(members) > 1:
+                    found.append(frozenset(members))
+    return found
+
+
 @pytest.fixture(scope="module")
 def scan() -> tuple[dict[str, set[str]], list[str], list[tuple[str, str]]]:
     return _scan()
@@ -136,3 +207,15 @@ def test_function_level_imports_say_why_they_are_deferred(scan) -> None:
 def test_the_cycle_finder_finds_a_cycle() -> None:
     assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}}) == ["a", "b", "c", "a"]
     assert _cycle({"a": {"b"}, "b": set()}) is None
+
+
+def test_no_file_imports_another_in_a_cycle() -> None:
+    cycles = set(_strongly_connected(_file_graph()))
+    assert sorted(map(sorted, cycles - KNOWN_CYCLES)) == []
+    assert sorted(map(sorted, KNOWN_CYCLES - cycles)) == []  # resolved: remove it from the set
+
+
+def test_the_component_finder_finds_a_file_cycle() -> None:
+    graph = {"a": {"b"}, "b": {"c"}, "c": {"a", "d"}, "d": set(), "e": {"e"}}
+    assert _strongly_connected(graph) == [frozenset({"a", "b", "c"})]
+    assert _strongly_connected({"a": {"b"}, "b": set()}) == []
