@@ -20,7 +20,7 @@ import gc
 import os
 import sys
 import traceback
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -185,7 +185,7 @@ def _folder_options(sub: argparse.ArgumentParser) -> None:
 
 def _version_text() -> str:
     """``panto-doe --version``: the package version, and Exudyn's without importing it."""
-    # deferred: importlib.metadata and the look-up cost ~40 ms CPU, paid only on --version
+    # deferred: importlib.metadata and the look-up, paid only on --version
     import importlib.metadata
 
     try:
@@ -241,6 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     def command(name: str, help_text: str) -> argparse.ArgumentParser:
+        """The subparser of ``name``, its handler (:data:`HANDLERS`) set as ``func``."""
         sub = commands.add_parser(
             name,
             help=help_text,
@@ -255,6 +256,7 @@ def build_parser() -> argparse.ArgumentParser:
             default=argparse.SUPPRESS,
             help="no progress bar or summary",
         )
+        sub.set_defaults(func=HANDLERS[name])
         return sub
 
     run = command("run", "design → runs → analysis → report for a study file")
@@ -438,8 +440,9 @@ def _failed_line(summary: RunSummary, args: argparse.Namespace) -> str:
     )
 
 
-def _simulate(args: argparse.Namespace, quiet: bool) -> int:
+def _simulate(args: argparse.Namespace) -> int:
     """``panto-doe simulate``: exit 0, or 1 when the solver fails on valid inputs."""
+    quiet = bool(args.quiet)
     # deferred: the model and study tools load after parsing: --help answers at once, and
     # simulate loads none of the study machinery (tests/cli/test_quiet_processes.py)
     from panto_doe.model.simulate import SimulationError
@@ -490,7 +493,7 @@ def _list(args: argparse.Namespace) -> int:
 
         header, rows = effect_rows()
     else:
-        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
+        # deferred: the study package loads after parsing: --help answers at once
         from panto_doe.study.catalogue import listing
 
         header, rows = listing(args.what, args.set)
@@ -516,9 +519,10 @@ def _compare_labels(items: Sequence[str]) -> dict[str, Path]:
     return folders
 
 
-def _compare(args: argparse.Namespace, quiet: bool) -> int:
+def _compare(args: argparse.Namespace) -> int:
     """``panto-doe compare``: print what differs and where the report is."""
-    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
+    quiet = bool(args.quiet)
+    # deferred: the study package loads after parsing: --help answers at once
     from panto_doe.study.side_by_side import compare
 
     result = compare(_compare_labels(args.folders), Path(args.out))
@@ -542,17 +546,9 @@ def _compare(args: argparse.Namespace, quiet: bool) -> int:
     return EXIT_OK
 
 
-def _discrepancy(experiment_yaml: str, out: str) -> dict:
-    """Run the discrepancy workflow (:func:`panto_doe.discrepancy.run_discrepancy`) on an
-    experiment file or a shipped example's name (``free_decay_friction``); its summary."""
-    from panto_doe.discrepancy import run_discrepancy  # deferred: loads the model (Exudyn)
-
-    return run_discrepancy(resolve_experiment(experiment_yaml), output_folder(out))
-
-
 def _model_changes(args: argparse.Namespace) -> dict[str, object]:
     """``--param-set`` / ``--set`` of a study command as keyword arguments of the pipeline."""
-    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
+    # deferred: the study package loads after parsing: --help answers at once
     from panto_doe import study
 
     return {
@@ -568,105 +564,136 @@ HELD_HERE = ("en50318", "compare", "discrepancy")
 
 
 def _dispatch(args: argparse.Namespace) -> int:
-    """Run the command; a command of :data:`HELD_HERE` holds its --out folder for its
-    whole run: another command writing there is refused at once."""
+    """Run the command (``args.func``, set by its subparser); a command of
+    :data:`HELD_HERE` holds its --out folder for its whole run: another command writing
+    there is refused at once."""
     if args.command not in HELD_HERE:
-        return _command(args)
+        return args.func(args)
     from panto_doe.study.owner import hold_output  # deferred: stdlib only, after parsing
 
     with hold_output(args.out, args.command):
-        return _command(args)
+        return args.func(args)
 
 
-def _command(args: argparse.Namespace) -> int:
-    # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
+def _run(args: argparse.Namespace) -> int:
+    """``panto-doe run``: exit 0, or 1 when some runs failed or timed out."""
+    # deferred: the study package loads after parsing: --help answers at once
     from panto_doe import study
 
     quiet = bool(args.quiet)
-    if args.command == "run":
-        summary = study.run(
-            args.study,
-            args.out,
-            backend=args.backend,
-            workers=args.workers,
-            scheduler=args.scheduler,
-            retry_failed=args.retry_failed,
-            quiet=quiet,
-            wait=args.wait,
-            force=args.force,
-            **_model_changes(args),
-        )
-        # deferred: the report loads matplotlib (~0.7 s CPU)
-        from panto_doe.report import key_line
+    summary = study.run(
+        args.study,
+        args.out,
+        backend=args.backend,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        retry_failed=args.retry_failed,
+        quiet=quiet,
+        wait=args.wait,
+        force=args.force,
+        **_model_changes(args),
+    )
+    # deferred: the report loads matplotlib
+    from panto_doe.report import key_line
 
-        _say(quiet, key_line(summary.out_dir))
-        _say(
-            quiet,
-            f"{summary.n_runs - len(summary.failed)} of {summary.n_runs} runs ok; "
-            f"results in {summary.out_dir}; report {summary.report}",
-        )
-        if summary.failed:
-            print(_failed_line(summary, args), file=sys.stderr)
-            return EXIT_RUNS_FAILED
-        return EXIT_OK
-    if args.command == "validate":
-        loaded, table = study.validate(args.study, **_model_changes(args))
-        _say(
-            quiet,
-            f"{args.study}: ok — study {loaded.study.name}, design "
-            f"{loaded.study.design.type}, {len(loaded.study.factors)} factor(s), "
-            f"{len(table.natural)} run(s), responses {', '.join(loaded.study.responses)}",
-        )
-        return EXIT_OK
-    if args.command == "design":
-        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
-        from panto_doe.study.design_text import design_text
+    _say(quiet, key_line(summary.out_dir))
+    _say(
+        quiet,
+        f"{summary.n_runs - len(summary.failed)} of {summary.n_runs} runs ok; "
+        f"results in {summary.out_dir}; report {summary.report}",
+    )
+    if summary.failed:
+        print(_failed_line(summary, args), file=sys.stderr)
+        return EXIT_RUNS_FAILED
+    return EXIT_OK
 
-        out_dir = study.design(
-            args.study,
-            args.out,
-            wait=args.wait,
-            force=args.force,
-            announce=lambda *design: _say(quiet, design_text(*design)),
-            **_model_changes(args),
-        )
-        _say(quiet, f"design written to {out_dir / 'design.csv'}")
-        return EXIT_OK
-    if args.command == "report":
-        _say(quiet, f"report written to {study.report(args.results)}")
-        return EXIT_OK
-    if args.command == "simulate":
-        return _simulate(args, quiet)
-    if args.command == "en50318":
-        # deferred: the study package (~0.5 s CPU) loads after parsing: --help answers at once
-        from panto_doe.model.simulate import SimulationError
-        from panto_doe.study.en50318 import validate_reference
 
-        try:
-            result = validate_reference(args.out, study.parse_assignments(args.assignments))
-        except SimulationError as error:
-            print(f"panto-doe: the run failed: {error}", file=sys.stderr)
-            return EXIT_RUNS_FAILED
-        outside = result.rows[~result.rows["inside"]]
-        _say(quiet, result.summary())
-        for row in outside.itertuples():
-            print(
-                f"panto-doe: outside: {row.speed_kmh} km/h {row.quantity} = {row.value:.4g} "
-                f"(range {row.low}..{row.high})",
-                file=sys.stderr,
-            )
-        return EXIT_OK if result.passed else EXIT_RUNS_FAILED
-    if args.command == "compare":
-        return _compare(args, quiet)
-    if args.command == "list":
-        return _list(args)
-    if args.command == "analyze":
-        out_dir = study.analyze(
-            args.table, args.factors, args.response, args.out, dict(args.levels) or None
+def _validate(args: argparse.Namespace) -> int:
+    """``panto-doe validate``: the study and its design checked, one line."""
+    # deferred: the study package loads after parsing: --help answers at once
+    from panto_doe import study
+
+    loaded, table = study.validate(args.study, **_model_changes(args))
+    _say(
+        bool(args.quiet),
+        f"{args.study}: ok — study {loaded.study.name}, design "
+        f"{loaded.study.design.type}, {len(loaded.study.factors)} factor(s), "
+        f"{len(table.natural)} run(s), responses {', '.join(loaded.study.responses)}",
+    )
+    return EXIT_OK
+
+
+def _design(args: argparse.Namespace) -> int:
+    """``panto-doe design``: the design printed and written, no runs."""
+    # deferred: the study package loads after parsing: --help answers at once
+    from panto_doe import study
+    from panto_doe.study.design_text import design_text
+
+    quiet = bool(args.quiet)
+    out_dir = study.design(
+        args.study,
+        args.out,
+        wait=args.wait,
+        force=args.force,
+        announce=lambda *design: _say(quiet, design_text(*design)),
+        **_model_changes(args),
+    )
+    _say(quiet, f"design written to {out_dir / 'design.csv'}")
+    return EXIT_OK
+
+
+def _report(args: argparse.Namespace) -> int:
+    """``panto-doe report``: report.html rebuilt from the folder."""
+    # deferred: the study package loads after parsing: --help answers at once
+    from panto_doe import study
+
+    _say(bool(args.quiet), f"report written to {study.report(args.results)}")
+    return EXIT_OK
+
+
+def _en50318(args: argparse.Namespace) -> int:
+    """``panto-doe en50318``: exit 0 when every value is inside its range, else 1."""
+    # deferred: the study package loads after parsing: --help answers at once
+    from panto_doe import study
+    from panto_doe.model.simulate import SimulationError
+    from panto_doe.study.en50318 import validate_reference
+
+    try:
+        result = validate_reference(args.out, study.parse_assignments(args.assignments))
+    except SimulationError as error:
+        print(f"panto-doe: the run failed: {error}", file=sys.stderr)
+        return EXIT_RUNS_FAILED
+    outside = result.rows[~result.rows["inside"]]
+    _say(bool(args.quiet), result.summary())
+    for row in outside.itertuples():
+        print(
+            f"panto-doe: outside: {row.speed_kmh} km/h {row.quantity} = {row.value:.4g} "
+            f"(range {row.low}..{row.high})",
+            file=sys.stderr,
         )
-        _say(quiet, f"analysis written to {out_dir}")
-        return EXIT_OK
-    summary = _discrepancy(args.experiment, args.out)
+    return EXIT_OK if result.passed else EXIT_RUNS_FAILED
+
+
+def _analyze(args: argparse.Namespace) -> int:
+    """``panto-doe analyze``: the analysis of a table written."""
+    # deferred: the study package loads after parsing: --help answers at once
+    from panto_doe import study
+
+    out_dir = study.analyze(
+        args.table, args.factors, args.response, args.out, dict(args.levels) or None
+    )
+    _say(bool(args.quiet), f"analysis written to {out_dir}")
+    return EXIT_OK
+
+
+def _discrepancy(args: argparse.Namespace) -> int:
+    """``panto-doe discrepancy``: the workflow (:func:`panto_doe.discrepancy.run_discrepancy`)
+    on an experiment file or a shipped example's name (``free_decay_friction``); the verdict
+    and the gap before and after, in lines."""
+    from panto_doe.discrepancy import run_discrepancy  # deferred: loads the model (Exudyn)
+
+    quiet = bool(args.quiet)
+    summary = run_discrepancy(resolve_experiment(args.experiment), output_folder(args.out))
     named = summary.get("named_effect")
     _say(
         quiet,
@@ -688,6 +715,21 @@ def _command(args: argparse.Namespace) -> int:
         for note in summary.get("notes", []):
             _say(quiet, f"  {note}")
     return EXIT_OK
+
+
+#: The handler of each command: ``handler(args) -> exit code``.
+HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
+    "run": _run,
+    "validate": _validate,
+    "design": _design,
+    "report": _report,
+    "simulate": _simulate,
+    "analyze": _analyze,
+    "en50318": _en50318,
+    "compare": _compare,
+    "discrepancy": _discrepancy,
+    "list": _list,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -731,9 +773,8 @@ def console_main() -> int:
 
     ``gc.freeze()`` moves every object to the collector's permanent generation, so that the
     interpreter's collections at shutdown skip them: they freed nothing the operating
-    system does not free anyway and cost 0.2-0.3 s CPU after a simulation (measured with
-    ``benchmarks/bench_command.py``). Only here, never in :func:`main`, which tests and
-    scripts call in a process that goes on.
+    system does not free anyway (their cost: ``benchmarks/bench_command.py``). Only here,
+    never in :func:`main`, which tests and scripts call in a process that goes on.
     """
     code = main()
     gc.freeze()

@@ -1,9 +1,12 @@
-"""Atomic file writing (write to a temporary file in the same folder, then rename) and the
-check of an output folder before any work is done."""
+"""Atomic file writing (write to a temporary file in the same folder, then rename), the
+strict JSON every stage writes, and the check of an output folder before any work is done."""
 
 from __future__ import annotations
 
+import json
+import math
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -41,6 +44,44 @@ def atomic_write_bytes(path: str | os.PathLike[str], data: bytes) -> Path:
 def atomic_write_text(path: str | os.PathLike[str], text: str) -> Path:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _is_numpy(value: object) -> bool:
+    """Whether ``value`` is a numpy scalar or array (numpy is only looked up: nothing can be
+    one before numpy is imported, and this module imports it for no one)."""
+    np = sys.modules.get("numpy")
+    return np is not None and isinstance(value, np.integer | np.floating | np.bool_ | np.ndarray)
+
+
+def json_default(value: object) -> object:
+    """A value JSON has no type for: numpy scalars and arrays as plain Python, the rest as
+    text."""
+    if _is_numpy(value):
+        return value.tolist()  # a numpy scalar's tolist() is its Python scalar
+    return str(value)
+
+
+def strict_json(value: object) -> object:
+    """``value`` with NaN and ±inf replaced by None (JSON null), recursively."""
+    if isinstance(value, dict):
+        return {str(k): strict_json(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [strict_json(v) for v in value]
+    if _is_numpy(value):
+        return strict_json(json_default(value))
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def dumps_strict(payload: object) -> str:
+    """Strict JSON text (no NaN/Infinity: null), indented."""
+    return json.dumps(strict_json(payload), indent=2, default=json_default, allow_nan=False)
+
+
+def write_json(path: str | os.PathLike[str], payload: object) -> Path:
+    """Write ``payload`` as strict JSON (:func:`dumps_strict`, a final newline) atomically."""
+    return atomic_write_text(path, dumps_strict(payload) + "\n")
 
 
 def output_folder(path: str | os.PathLike[str], option: str = "--out") -> Path:
@@ -114,7 +155,7 @@ def write_table(path: str | os.PathLike[str], frame: Any) -> list[Path]:
 #: Significant digits of a written time series: a relative rounding of at most 5e-9, far
 #: below the solver's Newton relative tolerance (``RunConditions.newton_relative_tolerance``,
 #: 1e-5), so no digit the solution resolves is lost. Full precision (17 digits, pandas'
-#: default) made the file 1.6× larger and 4× slower to write.
+#: default) made the file larger and slower to write.
 TIMESERIES_DIGITS = 9
 
 

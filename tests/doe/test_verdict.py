@@ -20,10 +20,11 @@ from panto_doe.doe import (
     full_factorial_2level,
     lenth,
 )
-from panto_doe.doe.analysis.factorial import dumps_strict, estimable_pairs
+from panto_doe.doe.analysis.factorial import estimable_pairs
 from panto_doe.doe.analysis.verdict import pooling_check, short_aliases, term_verdicts
 from panto_doe.doe.designs import fold_over, fractional_factorial
 from panto_doe.doe.plots import new_figure, place_labels
+from panto_doe.io import dumps_strict
 
 DATA = Path(__file__).parent / "data"
 

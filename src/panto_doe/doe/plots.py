@@ -34,7 +34,7 @@ from matplotlib.transforms import Bbox
 from panto_doe.io import atomic_write_bytes
 
 if TYPE_CHECKING:  # annotations only: analysis imports this module to write its figures,
-    # and a figure of a single run (panto-doe simulate --figure) needs no pandas (~0.35 s CPU)
+    # and a figure of a single run (panto-doe simulate --figure) needs no pandas
     import pandas as pd
 
     from panto_doe.doe.analysis.anova import AnovaResult

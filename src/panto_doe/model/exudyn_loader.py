@@ -23,7 +23,7 @@ FAST_BANNER = "Imported exudyn fast version without range checks"
 
 @cache
 def load_exudyn() -> ModuleType:
-    """Import and return ``exudyn`` (``sys.exudynFast`` first: 5-10 % faster, measured)."""
+    """Import and return ``exudyn`` (``sys.exudynFast`` first: the faster build, measured)."""
     sys.exudynFast = True  # must precede the first `import exudyn` of the process
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):  # Exudyn prints with Python's print()

@@ -5,7 +5,7 @@ zero-phase 4th-order Butterworth low-pass (the 2nd-order design run forward and 
 no phase lag shifts the extremes) at the given corner, as ``scipy.signal.sosfiltfilt`` does
 with its defaults (odd extension of 9 samples at each end, each pass started in the steady
 state of its first sample) — written out here, since every run's statistics read it and
-``scipy.signal`` costs ~0.8 s CPU to import in each process (tests/model/test_filters.py
+``scipy.signal`` is slow to import in each process (tests/model/test_filters.py
 checks it against scipy).
 """
 

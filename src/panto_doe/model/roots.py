@@ -2,8 +2,8 @@
 
 Building a model solves a few scalar equations (the four-bar's closing angle, the coupling
 rod's base point, the static suspension compression, the contact penetration).
-``scipy.optimize.brentq`` did this, but importing ``scipy.optimize`` costs ~0.35 s CPU,
-more than everything else ``panto-doe simulate`` does besides the simulation
+``scipy.optimize.brentq`` did this, but importing ``scipy.optimize`` costs more than
+everything else ``panto-doe simulate`` does besides the simulation
 (benchmarks/bench_command.py). :func:`find_root` is Brent's method (R. P. Brent,
 *Algorithms for Minimization without Derivatives*, 1973, ch. 4: inverse quadratic
 interpolation or secant steps, kept inside a sign-changing bracket, bisection whenever

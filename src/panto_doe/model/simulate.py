@@ -45,9 +45,9 @@ if TYPE_CHECKING:
 Columns = Mapping[str, np.ndarray]
 
 #: Fewest system coordinates (ODE2 + algebraic) solved with Exudyn's sparse linear solver:
-#: one WBL88 on the lumped line (44 + 45) solves 2-8 % faster sparse than dense, two 1.3x and
-#: three 1.7x faster (benchmarks/bench_model.py lever ``sparse``, benchmarks/bench_scale.py
-#: with and without ``--dense``); smaller systems were not measured and stay dense.
+#: one WBL88 on the lumped line (44 + 45) and more solve faster sparse than dense
+#: (benchmarks/bench_model.py lever ``sparse``, benchmarks/bench_scale.py with and without
+#: ``--dense``); smaller systems were not measured and stay dense.
 SPARSE_FROM_COORDINATES = 89
 
 
@@ -94,9 +94,10 @@ class SimulationResult:
 
     @cached_property
     def timeseries(self) -> pd.DataFrame:
-        """The time series as a DataFrame (built on first use: pandas costs ~0.4 s CPU to
-        import, about what ``panto-doe simulate`` costs in all besides the simulation)."""
-        import pandas as pd  # deferred: ~0.4 s CPU, not needed to write or evaluate a run
+        """The time series as a DataFrame (built on first use: pandas is slow to import, and
+        ``panto-doe simulate`` needs none)."""
+        # deferred: pandas is slow to import, not needed to write or evaluate a run
+        import pandas as pd
 
         return pd.DataFrame(self.columns)
 

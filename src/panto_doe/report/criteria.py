@@ -54,7 +54,7 @@ def criteria_table(runs: pd.DataFrame, signal: str = "total") -> pd.DataFrame:
         Columns ``run_id``, ``mean_N``, ``std_N``, ``stat_min_N`` (F_m − 3σ), ``std_ratio``
         (σ / F_m), ``no_contact_loss_risk`` (F_m − 3σ > 0), ``std_within_0.3_mean``.
     """
-    # deferred: pandas costs ~0.35 s CPU; the figures import this module for its limits
+    # deferred: pandas is slow to import; the figures import this module for its limits
     import pandas as pd
 
     mean = runs[f"{signal}.mean_N"].astype(float)

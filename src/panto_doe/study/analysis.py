@@ -24,7 +24,7 @@ from panto_doe.doe.designs.design import RUN_ORDER
 from panto_doe.doe.designs.registry import DESIGN_TYPES, SAMPLE_ANALYSIS_NAMES
 from panto_doe.errors import InputError
 from panto_doe.forked import map_forked
-from panto_doe.io import atomic_write_text
+from panto_doe.io import atomic_write_text, write_json
 from panto_doe.results_folder import ANALYSIS_ERRORS_FILE, RUNS_FILE, analysis_dir
 from panto_doe.study.binding import DesignTable
 from panto_doe.study.checks import levels_per_factor
@@ -76,7 +76,7 @@ def _factorial(
 ) -> pd.DataFrame:
     """Effects, Lenth and ANOVA of ``response`` on the coded design; the effects table. Its
     figures are added to ``figures``, to be drawn later."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib
     from panto_doe.doe.analysis import analyze_factorial, write_analysis
     from panto_doe.doe.analysis.factorial import figure_jobs
 
@@ -105,8 +105,7 @@ def _response_surface(
 ) -> None:
     """The fitted surface of ``response``, its canonical analysis and ridge; its contour
     and residual figures added to ``figures``."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
-    from panto_doe.doe.analysis.factorial import dumps_strict
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib
     from panto_doe.doe.plots import PlotLabels, contour_plot, residual_plots
     from panto_doe.study.optimize import surfaces_of, write_ridge
 
@@ -125,18 +124,15 @@ def _response_surface(
         folder / "response_surface_anova.csv", surface.anova.table.to_csv(index=False)
     )
     unit = response_unit(response)
-    atomic_write_text(
+    write_json(
         folder / "response_surface.json",
-        dumps_strict(
-            {
-                **surface.summary(),
-                "response": response,
-                "response_unit": unit,
-                "units": factor_units(loaded),
-                "canonical": canonical,
-            }
-        )
-        + "\n",
+        {
+            **surface.summary(),
+            "response": response,
+            "response_unit": unit,
+            "units": factor_units(loaded),
+            "canonical": canonical,
+        },
     )
     labels = PlotLabels(units=factor_units(loaded), response_unit=unit)
     for a, b in itertools.combinations(factors, 2):
@@ -153,7 +149,7 @@ def _response_surface(
 
 
 def _sensitivity(loaded: LoadedStudy, runs: pd.DataFrame, response: str, folder: Path) -> None:
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib
     from panto_doe.doe.analysis import lhs_sensitivity
 
     indices = lhs_sensitivity(runs, [f.name for f in loaded.study.factors], response)
@@ -174,7 +170,7 @@ def sample_tables(
     """The tables of the SALib analysis ``model`` (sobol, morris) of ``response`` by file
     stem, from the design's ``info`` (the SALib problem it was drawn from) and its
     ``seed``."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib
     from panto_doe.doe.analysis import SAMPLE_ANALYSES
 
     return SAMPLE_ANALYSES[model](data, response, info, seed=seed, source=source)
@@ -266,7 +262,7 @@ def analyse(
         ) from None
     map_forked(operator.call, figures, workers)
     if "response_surface" in models and not problems:
-        # deferred: study.optimize loads doe.analysis (statsmodels, scipy.stats: ~1.5 s CPU)
+        # deferred: study.optimize loads doe.analysis (statsmodels, scipy.stats)
         from panto_doe.study.optimize import write_desirability
 
         write_desirability(loaded, runs, out_dir)

@@ -121,7 +121,7 @@ def _check_run(study: Study, speed_factor: bool, problems: _Problems) -> None:
 def _check_run_rules(study: Study, problems: _Problems) -> None:
     """Spans, window, time step and pantograph count by the model's own rules
     (:mod:`panto_doe.model.run`, :data:`panto_doe.model.metrics.MAX_PANTOGRAPHS`)."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.metrics import MAX_PANTOGRAPHS
     from panto_doe.model.run import check_spans, check_time_step
 
@@ -149,7 +149,7 @@ def resolved_spans(study: Study) -> tuple[int, list[int] | None]:
     """``(n_spans, eval_spans)`` of the study, the model's default number of spans when the
     file gives none (the window stays None: :func:`panto_doe.model.run.check_spans` takes
     the two middle spans)."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.run import DEFAULT_N_SPANS
 
     run = study.run
@@ -358,7 +358,7 @@ def _check_optimize(study: Study, problems: _Problems) -> None:
     optimize = study.analysis.optimize
     if optimize is None:
         return
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.2 s CPU), which
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib, which
     # a study without goals does not need before its runs
     from panto_doe.doe.analysis.desirability import Goal
 

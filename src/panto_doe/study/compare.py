@@ -88,7 +88,7 @@ def _summary(runs: pd.DataFrame, effects: dict[str, float], lenth: dict) -> dict
 def compare_table3(folders: dict[str, Path], out: Path) -> dict[str, dict]:
     """Compare the Table 3 studies in ``folders`` (label → results folder) with the seed:
     the tables, ``table3_summary.json`` and ``report.html``."""
-    # deferred: the report loads matplotlib (~0.7 s CPU)
+    # deferred: the report loads matplotlib
     from panto_doe.report.comparison import comparison_report
 
     summary, runs, effects = table3_tables(folders, out)

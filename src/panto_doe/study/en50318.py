@@ -106,7 +106,7 @@ def validate_reference(
     A value is inside when, rounded to 0.1 (the ranges' resolution is 1 N, 1 mm), it lies
     within [low, high].
     """
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds),
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds),
     # the report matplotlib
     from panto_doe.model import RunConditions, load_parameter_set, simulate
     from panto_doe.model.filters import lowpass

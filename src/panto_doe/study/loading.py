@@ -82,7 +82,7 @@ def resolve_parameter_set(reference: str, base_dir: Path) -> str:
 
 def load_parameters(reference: str) -> Any:
     """The parameter set ``reference`` (a name or a path), through the model's loader."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.parameters import load_parameter_set
 
     return load_parameter_set(reference)
@@ -105,7 +105,7 @@ def _parameters_or_error(study: Study, source: YamlSource, reference: str) -> An
 def _with_run_defaults(study: Study) -> Study:
     """The checked study with the spans and window the model takes when the file gives
     none (:func:`panto_doe.model.run.check_spans`), so the lock and report state them."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.run import check_spans
 
     n_spans, eval_spans = resolved_spans(study)
@@ -227,7 +227,7 @@ def study_from_source(
         options = options_model.model_validate(study.design.options)
     except ValidationError as error:
         raise errors_from_validation(error, options_model, source, ("design", "options")) from None
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.metrics import METRIC_NAMES
 
     reference = resolve_parameter_set(study.model.parameter_set, file.parent)

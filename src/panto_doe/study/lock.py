@@ -65,7 +65,7 @@ def _plain(value: Any) -> Any:
 def statistics_band(loaded: LoadedStudy, catenary_kind: str) -> dict[str, Any]:
     """What every run of the study reads: the band in words, its corner [Hz], the solver
     step [s] and the step verified for the line and that band."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.run import DEFAULT_LOWPASS_HZ
     from panto_doe.model.time_steps import band_words, verified_step_s
 
@@ -82,7 +82,7 @@ def statistics_band(loaded: LoadedStudy, catenary_kind: str) -> dict[str, Any]:
 
 def step_warning(loaded: LoadedStudy, catenary_kind: str) -> str | None:
     """One line when the study's step is coarser than the one verified for its band."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.time_steps import coarse_step_message
 
     band = statistics_band(loaded, catenary_kind)

@@ -13,7 +13,7 @@ import pandas as pd
 from panto_doe.doe.analysis.desirability import Goal, optimize_desirability
 from panto_doe.doe.analysis.response_surface import ResponseSurfaceResult, fit_response_surface
 from panto_doe.doe.analysis.ridge import SENSES, ridge_path
-from panto_doe.io import atomic_write_text
+from panto_doe.io import atomic_write_text, write_json
 from panto_doe.results_folder import DESIRABILITY_FILE, RIDGE_FILE
 from panto_doe.study.binding import to_factor
 from panto_doe.study.loading import LoadedStudy
@@ -50,9 +50,6 @@ def surfaces_of(loaded: LoadedStudy, runs: pd.DataFrame, responses: list[str]) -
 def write_desirability(loaded: LoadedStudy, runs: pd.DataFrame, out_dir: Path) -> Path | None:
     """``desirability.json``: the optimum of the study's ``analysis.optimize`` goals (None
     when the study has no such block)."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
-    from panto_doe.doe.analysis.factorial import dumps_strict
-
     optimize = loaded.study.analysis.optimize
     if optimize is None:
         return None
@@ -62,6 +59,4 @@ def write_desirability(loaded: LoadedStudy, runs: pd.DataFrame, out_dir: Path) -
     radius = region_radius(first, runs) if optimize.region == "design" else None
     best = optimize_desirability(surfaces, goals, radius=radius)
     units = {f.name: f.unit for f in loaded.study.factors if f.unit}
-    return atomic_write_text(
-        out_dir / DESIRABILITY_FILE, dumps_strict({**best, "units": units}) + "\n"
-    )
+    return write_json(out_dir / DESIRABILITY_FILE, {**best, "units": units})

@@ -52,14 +52,14 @@ if TYPE_CHECKING:  # annotations only: the runner is imported when the runs star
 #: Columns of the runner's record that the run table keeps.
 RECORD_COLUMNS = ("status", "error", "wall_time_s", "host")
 
-#: What a worker imports to run :func:`_evaluate`'s function (≈ 0.75 s CPU: exudyn, scipy, the
-#: model), as it starts: workers started with the command import it while this process
+#: What a worker imports to run :func:`_evaluate`'s function (exudyn, scipy, the model), as
+#: it starts: workers started with the command import it while this process
 #: still reads and checks the study.
 WORKER_PRELOAD = ("panto_doe.model.evaluate",)
 
-#: What the report (matplotlib: ≈ 0.7 s CPU) and the analysis (statsmodels, scipy.stats:
-#: ≈ 0.8 s) import: imported while the runs execute, when this process only waits for
-#: results; the analysis only for a study that has analyses.
+#: What the report (matplotlib) and the analysis (statsmodels, scipy.stats) import:
+#: imported while the runs execute, when this process only waits for results; the
+#: analysis only for a study that has analyses.
 REPORT_MODULES = ("panto_doe.report.html",)
 ANALYSIS_MODULES = ("panto_doe.doe.analysis",)
 
@@ -210,7 +210,7 @@ def cache_salt(parameters: Any) -> str:
     for source in sorted(model_dir.rglob("*.py")):
         digest.update(source.relative_to(model_dir).as_posix().encode())
         digest.update(source.read_bytes())
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.time_steps import step_table
 
     digest.update(repr(step_table()).encode())
@@ -224,7 +224,7 @@ def run_table(table: DesignTable, batch: pd.DataFrame) -> pd.DataFrame:
     One row per run in standard order; factor columns named as in the study, responses by
     their metric names (units in the names), ``status`` (ok | failed | timeout), ``error``.
     """
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.metrics import METRIC_NAMES
 
     responses = [c for c in METRIC_NAMES if c in batch.columns]
@@ -236,7 +236,7 @@ def run_table(table: DesignTable, batch: pd.DataFrame) -> pd.DataFrame:
 def _evaluate(parameters: Any) -> Callable[[dict[str, Any]], dict[str, float]]:
     """The runner's function: the model's evaluation bound to the study's parameter set,
     loaded once here instead of once per run."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model.evaluate import evaluate_with
 
     return functools.partial(evaluate_with, parameters)
@@ -260,7 +260,7 @@ def execute(
     Returns the run table and the ids of runs whose failure or timeout was reported from
     the cache (none with ``retry_failed``).
     """
-    # deferred: the runner and its executors take ~0.35 s CPU to import
+    # deferred: the runner and its executors are slow to import
     from panto_doe.doe.cache import ResultCache, cache_key
     from panto_doe.doe.executors import local  # noqa: F401  # before the background imports
     from panto_doe.doe.runner import run_batch
@@ -324,12 +324,12 @@ def _importing(modules: tuple[str, ...]) -> Iterator[None]:
 def _start_workers(
     backend: str | None, workers: int | None
 ) -> contextlib.AbstractContextManager[StartedWorkers | None]:
-    """Worker processes for the runs, started before the study is read (it takes ≈ 1 s CPU
-    here): as many as ``--workers`` or the cores, unless ``--backend`` is not local. The
+    """Worker processes for the runs, started before the study is read (reading it takes a
+    while here): as many as ``--workers`` or the cores, unless ``--backend`` is not local. The
     runs take those they need; the rest are killed (:class:`StartedWorkers`)."""
     if backend not in (None, "local"):
         return contextlib.nullcontext()
-    # deferred: the runner and its executors take ~0.35 s CPU to import
+    # deferred: the runner and its executors are slow to import
     from panto_doe.doe.runner import start_workers
 
     return start_workers(workers or os.cpu_count() or 1, WORKER_PRELOAD)
@@ -401,7 +401,7 @@ def run(
                 runs_failed=bool(failed),
                 workers=local_workers(loaded, backend, workers),
             )
-            # deferred: the report loads matplotlib (~0.4 s CPU; imported during the runs)
+            # deferred: the report loads matplotlib (imported during the runs)
             from panto_doe.report import build_report
 
             report_path = build_report(out_dir)
@@ -410,7 +410,7 @@ def run(
 
 def report(results_dir: str | Path) -> Path:
     """Rebuild ``report.html`` (and its figures) from a results folder alone."""
-    # deferred: the report loads matplotlib (~0.7 s CPU)
+    # deferred: the report loads matplotlib
     from panto_doe.report import build_report
 
     return build_report(Path(results_dir))

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from panto_doe.errors import InputError
-from panto_doe.io import atomic_write_text
+from panto_doe.io import atomic_write_text, write_json
 from panto_doe.results_folder import LOCK_FILE, RUNS_FILE, analysis_dir, read_lock
 
 EFFECT_COLUMNS = ("effect", "verdict", "active")
@@ -165,9 +165,6 @@ def _agreement(runs: pd.DataFrame, a: str, b: str) -> dict[str, float]:
 def compare_two(a: StudyResults, b: StudyResults, out: Path) -> dict[str, Any]:
     """Write the side-by-side tables and ``side_by_side.json`` of ``a`` and ``b`` into
     ``out``; return the summary (per common response: its differences)."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
-    from panto_doe.doe.analysis.factorial import dumps_strict
-
     common = [r for r in a.responses if r in b.responses]
     if not common:
         raise InputError(
@@ -199,13 +196,13 @@ def compare_two(a: StudyResults, b: StudyResults, out: Path) -> dict[str, Any]:
             atomic_write_text(
                 out / f"side_by_side_{kind}.csv", pd.concat(frames).to_csv(index=False)
             )
-    atomic_write_text(out / "side_by_side.json", dumps_strict(summary) + "\n")
+    write_json(out / "side_by_side.json", summary)
     return summary
 
 
 def about(s: StudyResults) -> dict[str, Any]:
     """The key facts of one study for the comparison's first table and key numbers."""
-    # deferred: the report modules load matplotlib (~0.8 s CPU)
+    # deferred: the report modules load matplotlib
     from panto_doe.report import key_results
 
     study = s.lock["study"]
@@ -231,7 +228,7 @@ def compare(folders: dict[str, Path], out: Path) -> dict[str, Any]:
     -------
     ``{"side_by_side": ..., "table3": ...}`` with the summary of what was compared.
     """
-    # deferred: the report modules load matplotlib (~0.8 s CPU)
+    # deferred: the report modules load matplotlib
     from panto_doe.report.comparison import comparison_sections
     from panto_doe.report.page import write_page
     from panto_doe.report.reference import REFERENCE_NAME

@@ -15,7 +15,7 @@ from typing import Any
 
 import pandas as pd
 
-from panto_doe.io import atomic_write_text, timeseries_csv
+from panto_doe.io import atomic_write_text, timeseries_csv, write_json
 from panto_doe.study.binding import DesignTable, run_inputs
 from panto_doe.study.loading import LoadedStudy
 
@@ -58,7 +58,7 @@ def kept_runs(loaded: LoadedStudy, runs: pd.DataFrame) -> dict[str, list[str]]:
 
 def _simulate(inputs: dict[str, Any]) -> pd.DataFrame:
     """The time series of one run, from the runner's inputs (as model.evaluate reads them)."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model import RunConditions, load_parameter_set, simulate
 
     parameters = load_parameter_set(inputs["parameter_set"]).with_overrides(
@@ -75,16 +75,13 @@ def keep_timeseries(
     Earlier ``timeseries/r*.csv`` of runs no longer kept are removed, so the folder shows
     this run's choice only. Nothing is done when the study keeps none.
     """
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
-    from panto_doe.doe.analysis.factorial import dumps_strict
-
     if not loaded.study.keep_timeseries:
         return []
     folder = out_dir / TIMESERIES_DIR
     folder.mkdir(parents=True, exist_ok=True)
     kept = kept_runs(loaded, runs)
     inputs = dict(zip(table.run_ids, run_inputs(loaded, table), strict=True))
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model import SimulationError
 
     written = []
@@ -111,5 +108,5 @@ def keep_timeseries(
     for old in folder.glob("r*.csv"):
         if old.stem not in kept:
             old.unlink(missing_ok=True)
-    written.append(atomic_write_text(folder / TIMESERIES_INDEX, dumps_strict(index) + "\n"))
+    written.append(write_json(folder / TIMESERIES_INDEX, index))
     return written

@@ -24,12 +24,11 @@ if TYPE_CHECKING:
 TIMESERIES_FILE = "timeseries.csv"
 METRICS_FILE = "metrics.json"
 #: ``simulate``'s figure choices → the files written (``contact_force.<format>``). The SVG
-#: holds the same picture as the PNG and about doubles the cost of writing it (0.15 s CPU
-#: beside the PNG's 0.18 s at 12 spans, measured).
+#: holds the same picture as the PNG and about doubles the cost of writing it.
 FIGURE_FORMATS = {"png": ("png",), "svg": ("svg",), "both": ("png", "svg"), "none": ()}
-#: No figure unless asked: at 12 spans it costs 0.72 s CPU (importing matplotlib, drawing
-#: ~12 000 samples, writing the PNG), twice everything else the command does besides the
-#: simulation (0.38 s; benchmarks/bench_command.py), and the data files hold it all.
+#: No figure unless asked: importing matplotlib, drawing the samples and writing the PNG
+#: cost more than everything else the command does besides the simulation
+#: (benchmarks/bench_command.py), and the data files hold it all.
 DEFAULT_FIGURE = "none"
 
 
@@ -87,7 +86,7 @@ def _run_conditions(
     lowpass_hz: float | None,
 ) -> RunConditions:
     """The run conditions of ``simulate`` by the model's rules; errors name the option."""
-    # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds)
+    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
     from panto_doe.model import RunConditions
 
     given = {
@@ -160,7 +159,7 @@ def simulate(
         )
     run = _run_conditions(speed_kmh, n_spans, eval_spans, time_step_s, lowpass_hz)
     with hold_output(out, "simulate") as folder:
-        # deferred: panto_doe.model takes ~0.7 s CPU to import (scipy, the catenary kinds),
+        # deferred: panto_doe.model is slow to import (scipy, the catenary kinds),
         # the report matplotlib
         from panto_doe.model import load_parameter_set
         from panto_doe.model import simulate as simulate_model
@@ -191,7 +190,7 @@ def write_run_figure(
     folder: Path, result: SimulationResult, window_m: tuple[float, float], formats: Sequence[str]
 ) -> None:
     """Write the contact-force figure of one run (evaluation window ``window_m`` shaded)."""
-    # deferred: the report's figures load matplotlib (~0.45 s CPU), not needed without one
+    # deferred: the report's figures load matplotlib, not needed without one
     from panto_doe.report.figures import contact_force_figure, save_figure
 
     figure = contact_force_figure(result.columns, result.metrics, window_m)
@@ -211,7 +210,7 @@ def analyze(
     two-level design of ``factors`` (:func:`panto_doe.doe.analysis.analyze_table`;
     ``text_levels``: (low, high) of factors given as two text levels, default
     alphabetical)."""
-    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib (~1.5 s CPU)
+    # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib
     from panto_doe.doe.analysis import analyze_table
     from panto_doe.study.analysis import response_unit, sample_tables, write_sample_tables
     from panto_doe.study.sample_table import factors_table, read_sample_table, sample_of
@@ -222,7 +221,7 @@ def analyze(
     if not table.is_file():
         raise InputError("file not found", file=str(table), allowed="an existing CSV file")
     sample = sample_of(table, factors)
-    # deferred: the report modules load matplotlib (~0.8 s CPU)
+    # deferred: the report modules load matplotlib
     from panto_doe.report.table_report import build_table_report
 
     if sample is None:

@@ -33,7 +33,6 @@ Montgomery, D. C. (2013). *Design and Analysis of Experiments*, 8th ed., Wiley, 
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -58,7 +57,7 @@ from panto_doe.doe.plots import (
     residual_plots,
 )
 from panto_doe.errors import InputError
-from panto_doe.io import atomic_write_text, write_table
+from panto_doe.io import atomic_write_text, json_default, write_json, write_table
 
 CODED_VALUES = (-1.0, 0.0, 1.0)
 MIN_RUNS = 4
@@ -424,36 +423,6 @@ def analyze_table(
     return result
 
 
-def _json_default(value: object) -> object:
-    if isinstance(value, (np.integer, np.floating, np.bool_)):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    return str(value)
-
-
-def strict_json(value: object) -> object:
-    """``value`` with NaN and ±inf replaced by None (JSON null), recursively."""
-    if isinstance(value, dict):
-        return {str(k): strict_json(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [strict_json(v) for v in value]
-    if isinstance(value, (np.integer, np.floating, np.bool_, np.ndarray)):
-        return strict_json(_json_default(value))
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    return value
-
-
-def dumps_strict(payload: object) -> str:
-    """Strict JSON text (no NaN/Infinity: null), indented."""
-    return json.dumps(strict_json(payload), indent=2, default=_json_default, allow_nan=False)
-
-
-def _write_json(path: Path, payload: dict[str, object]) -> Path:
-    return atomic_write_text(path, dumps_strict(payload) + "\n")
-
-
 def design_words(effects: EffectsResult) -> dict[str, object]:
     """Resolution and defining relation of the runs used (empty for a full factorial or
     when centre points make the matrix other than ±1)."""
@@ -546,14 +515,14 @@ def write_analysis(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     effects = result.effects
-    lost = [_json_default(i) if not isinstance(i, str) else i for i in effects.lost_runs]
+    lost = [json_default(i) if not isinstance(i, str) else i for i in effects.lost_runs]
     verdicts = result.verdicts(response_unit)
     effects_table = result.effects_table()
     effects_table["aliases"] = [short_aliases(a, max_alias_order) for a in effects_table["aliases"]]
     words = design_words(effects)
     written = [
         *write_table(out / "effects.csv", effects_table),
-        _write_json(
+        write_json(
             out / "lenth.json",
             {**result.lenth.to_dict(), "n_runs_used": len(effects.data), "lost_runs": lost},
         ),
@@ -562,8 +531,8 @@ def write_analysis(
             out / "coefficients.csv", coded_coefficients(result.anova).to_csv(index=False)
         ),
         *write_table(out / "verdicts.csv", verdicts.table),
-        _write_json(out / "verdict.json", {"response": effects.response, **verdicts.to_dict()}),
-        _write_json(
+        write_json(out / "verdict.json", {"response": effects.response, **verdicts.to_dict()}),
+        write_json(
             out / "summary.json",
             {
                 "source": result.source,

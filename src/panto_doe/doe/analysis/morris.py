@@ -45,7 +45,7 @@ def morris_indices(
     problem = dict(info[PROBLEM_KEY])
     n_runs = morris_runs(int(problem["num_vars"]), int(info["trajectories"]))
     x, y = ordered_runs(data, problem, response, n_runs, "a Morris analysis", source)
-    from SALib.analyze import morris  # deferred: SALib loads scipy.stats and pandas (~2 s CPU)
+    from SALib.analyze import morris  # deferred: SALib loads scipy.stats and pandas
 
     result = morris.analyze(
         problem,

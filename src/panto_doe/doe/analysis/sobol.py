@@ -53,7 +53,7 @@ def sobol_indices(
     problem, second_order = dict(info[PROBLEM_KEY]), bool(info["second_order"])
     n_runs = sobol_runs(int(problem["num_vars"]), int(info["base_samples"]), second_order)
     _, y = ordered_runs(data, problem, response, n_runs, "a Sobol' analysis", source)
-    from SALib.analyze import sobol  # deferred: SALib loads scipy.stats and pandas (~2 s CPU)
+    from SALib.analyze import sobol  # deferred: SALib loads scipy.stats and pandas
 
     result = sobol.analyze(
         problem,

@@ -55,7 +55,7 @@ def morris_sample(
         raise InputError("an odd number of levels", field="levels", value=levels, allowed=LEVELS)
 
     def draw(problem: dict[str, Any], seed: int) -> np.ndarray:
-        from SALib.sample import morris  # deferred: SALib loads scipy.stats and pandas (~2 s CPU)
+        from SALib.sample import morris  # deferred: SALib loads scipy.stats and pandas
 
         return morris.sample(problem, trajectories, num_levels=levels, seed=seed)
 

@@ -66,7 +66,7 @@ def sobol_sample(
         )
 
     def draw(problem: dict[str, Any], seed: int) -> np.ndarray:
-        from SALib.sample import sobol  # deferred: SALib loads scipy.stats and pandas (~2 s CPU)
+        from SALib.sample import sobol  # deferred: SALib loads scipy.stats and pandas
 
         return sobol.sample(problem, base_samples, calc_second_order=second_order, seed=seed)
 

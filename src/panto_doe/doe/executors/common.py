@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     # a type only: every command imports this module (the CLI catches WorkerSetupError),
-    # and the worker's module (socket, pickle, threading, ...) would cost it ~25 ms CPU
+    # and the worker's module (socket, pickle, threading, ...) would slow its start
     from panto_doe.doe.executors.child import Outcome
 
 #: One run handed to a backend: its position in the batch and its inputs.
