@@ -1,7 +1,7 @@
 """The layout of a results folder: the names of the files the stages hand each other.
 
 The study stages write these files and the report reads them; both import the names from
-here, so the report needs nothing of the study package (``study/outputs.py`` lists every
+here, so the report needs nothing of the study package (``study/output_files.py`` lists every
 file for clearing a folder).
 """
 

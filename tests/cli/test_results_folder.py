@@ -23,7 +23,7 @@ import pytest
 
 from panto_doe.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_RUNS_FAILED, main
 from panto_doe.io import parquet_available
-from panto_doe.study.outputs import clear_study_files
+from panto_doe.study.output_files import clear_study_files
 from panto_doe.study.owner import OWNER_FILE, own_folder
 
 TINY = (Path(__file__).parent / "data" / "tiny_2x2.yaml").read_text()

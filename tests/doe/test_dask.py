@@ -17,7 +17,7 @@ import runner_fns
 from pandas.testing import assert_frame_equal
 
 from panto_doe.doe.analysis import sobol_indices
-from panto_doe.doe.designs.sobol import sobol_sample
+from panto_doe.doe.designs.sobol_design import sobol_sample
 from panto_doe.doe.factors import Factor
 from panto_doe.doe.runner import run_batch
 

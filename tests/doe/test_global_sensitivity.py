@@ -15,9 +15,9 @@ from analytic_functions import G_COEFFICIENTS, g_function, g_indices, ishigami, 
 
 from panto_doe.doe.analysis import SAMPLE_ANALYSES, morris_indices, sobol_indices
 from panto_doe.doe.designs.design import Design
-from panto_doe.doe.designs.morris import morris_sample
+from panto_doe.doe.designs.morris_design import morris_sample
 from panto_doe.doe.designs.registry import DESIGN_TYPES, SAMPLE_ANALYSIS_NAMES
-from panto_doe.doe.designs.sobol import sobol_sample
+from panto_doe.doe.designs.sobol_design import sobol_sample
 from panto_doe.doe.factors import Factor
 from panto_doe.doe.runner import run_batch
 from panto_doe.errors import InputError

@@ -38,9 +38,9 @@ if TYPE_CHECKING:  # annotations only: analysis imports this module to write its
     import pandas as pd
 
     from panto_doe.doe.analysis.anova import AnovaResult
-    from panto_doe.doe.analysis.effects import EffectsResult
     from panto_doe.doe.analysis.lenth import LenthResult
     from panto_doe.doe.analysis.response_surface import ResponseSurfaceResult
+    from panto_doe.doe.analysis.two_level_effects import EffectsResult
 
 FORMATS = ("png", "svg")
 DPI = 110

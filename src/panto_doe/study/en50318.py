@@ -110,8 +110,8 @@ def validate_reference(
     # the report matplotlib
     from panto_doe.model import RunConditions, load_parameter_set, simulate
     from panto_doe.model.filters import lowpass
+    from panto_doe.report.en50318_page import support_uplift_figure, validation_report
     from panto_doe.report.figures import contact_force_figure, save_figure
-    from panto_doe.report.validation import support_uplift_figure, validation_report
 
     ranges = load_ranges()
     parameters = load_parameter_set(parameter_set).with_overrides(dict(overrides or {}))

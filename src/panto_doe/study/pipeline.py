@@ -8,7 +8,7 @@ before: ``design.csv`` / ``design_coded.csv`` and ``study.lock.yaml`` (design), 
 itself, of the other responses in ``analysis/<response>/``), ``figures/`` and
 ``report.html`` (report). The functions here carry the names of the ``panto-doe`` commands.
 ``run`` and ``design`` hold the folder while they write it (``panto-doe.owner.json``,
-:mod:`.owner`) and refuse a folder of another study unless ``force`` (:mod:`.outputs`).
+:mod:`.owner`) and refuse a folder of another study unless ``force`` (:mod:`.output_files`).
 """
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ from panto_doe.study.analysis import analyse, analyses_of
 from panto_doe.study.binding import DesignTable, design_table, run_inputs
 from panto_doe.study.loading import LoadedStudy, load_parameters, load_study
 from panto_doe.study.lock import lock_document, step_warning, write_lock
-from panto_doe.study.outputs import clear_study_files
+from panto_doe.study.output_files import clear_study_files
 from panto_doe.study.owner import own_folder
 from panto_doe.study.timeseries import check_kept_runs, keep_timeseries
 

@@ -232,7 +232,7 @@ def compare(folders: dict[str, Path], out: Path) -> dict[str, Any]:
     from panto_doe.report.comparison import comparison_sections
     from panto_doe.report.page import write_page
     from panto_doe.report.reference import REFERENCE_NAME
-    from panto_doe.report.side_by_side import side_by_side_sections
+    from panto_doe.report.side_by_side_page import side_by_side_sections
     from panto_doe.study.compare import table3_tables
 
     result: dict[str, Any] = {}

@@ -21,7 +21,7 @@ from panto_doe.study.loading import LoadedStudy
 
 TIMESERIES_DIR = "timeseries"
 TIMESERIES_INDEX = "index.json"
-#: Files of ``timeseries/`` (glob patterns, for study/outputs.py).
+#: Files of ``timeseries/`` (glob patterns, for study/output_files.py).
 TIMESERIES_FILES = ("r*.csv", TIMESERIES_INDEX)
 
 

@@ -2,7 +2,6 @@
 (SRC/PCC/PRCC of Latin hypercubes, Sobol' indices and Morris screening of SALib samples)."""
 
 from panto_doe.doe.analysis.anova import AnovaResult, factorial_anova, fit_ols
-from panto_doe.doe.analysis.effects import EffectsResult, LostRunsWarning, factorial_effects
 from panto_doe.doe.analysis.factorial import (
     FactorialAnalysis,
     analyze_factorial,
@@ -15,6 +14,11 @@ from panto_doe.doe.analysis.morris import morris_indices
 from panto_doe.doe.analysis.response_surface import ResponseSurfaceResult, fit_response_surface
 from panto_doe.doe.analysis.sensitivity import lhs_sensitivity
 from panto_doe.doe.analysis.sobol import sobol_indices
+from panto_doe.doe.analysis.two_level_effects import (
+    EffectsResult,
+    LostRunsWarning,
+    factorial_effects,
+)
 
 #: The analyses of SALib samples by name: ``indices(data, response, design_info, seed=,
 #: source=)`` returns the tables to write by file stem (``sensitivity``, ``sensitivity_s2``).

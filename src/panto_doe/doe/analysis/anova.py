@@ -41,9 +41,9 @@ import pandas as pd
 import statsmodels.formula.api as smf
 from statsmodels.stats.anova import anova_lm
 
-from panto_doe.doe.analysis.effects import EffectsResult
 from panto_doe.doe.analysis.lenth import LenthResult, lenth
 from panto_doe.doe.analysis.terms import term_factors, term_order
+from panto_doe.doe.analysis.two_level_effects import EffectsResult
 from panto_doe.errors import InputError
 
 Pooling = Literal["auto", "none", "order", "lenth"]
@@ -213,7 +213,7 @@ def factorial_anova(
     Parameters
     ----------
     effects
-        Result of :func:`~panto_doe.doe.analysis.effects.factorial_effects`.
+        Result of :func:`~panto_doe.doe.analysis.two_level_effects.factorial_effects`.
     pooling
         ``"auto"``, ``"none"``, ``"order"`` or ``"lenth"`` (see the module docstring).
     pool_order

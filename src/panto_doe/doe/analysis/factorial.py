@@ -43,8 +43,8 @@ import numpy as np
 import pandas as pd
 
 from panto_doe.doe.analysis.anova import AnovaResult, Pooling, factorial_anova
-from panto_doe.doe.analysis.effects import EffectsResult, factorial_effects
 from panto_doe.doe.analysis.lenth import LenthResult, lenth
+from panto_doe.doe.analysis.two_level_effects import EffectsResult, factorial_effects
 from panto_doe.doe.analysis.verdict import Verdicts, short_aliases, term_verdicts
 from panto_doe.doe.designs.design import RUN_ORDER
 from panto_doe.doe.designs.words import defining_relation, resolution, signed_name

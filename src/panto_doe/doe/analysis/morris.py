@@ -1,5 +1,5 @@
 """Morris's elementary-effects statistics of a response from a Morris sample
-(:mod:`panto_doe.doe.designs.morris`), computed by SALib (``SALib.analyze.morris``) with
+(:mod:`panto_doe.doe.designs.morris_design`), computed by SALib (``SALib.analyze.morris``) with
 the problem the sample was drawn from.
 
 μ* is the mean absolute elementary effect of a factor (its overall influence, in units of
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from panto_doe.doe.designs.morris import morris_runs
+from panto_doe.doe.designs.morris_design import morris_runs
 from panto_doe.doe.designs.salib_problem import CONF_LEVEL, PROBLEM_KEY, RESAMPLES, ordered_runs
 
 #: Columns of ``sensitivity.csv`` of a Morris sample.

@@ -1,4 +1,4 @@
-"""Sobol' indices of a response from Saltelli's sample (:mod:`panto_doe.doe.designs.sobol`),
+"""Sobol' indices of a response from Saltelli's sample (:mod:`panto_doe.doe.designs.sobol_design`),
 computed by SALib (``SALib.analyze.sobol``) with the problem the sample was drawn from.
 
 S1 is the share of the response's variance due to a factor alone, ST the share due to it
@@ -26,7 +26,7 @@ import numpy as np
 import pandas as pd
 
 from panto_doe.doe.designs.salib_problem import CONF_LEVEL, PROBLEM_KEY, RESAMPLES, ordered_runs
-from panto_doe.doe.designs.sobol import sobol_runs
+from panto_doe.doe.designs.sobol_design import sobol_runs
 
 #: Columns of ``sensitivity.csv`` of a Sobol' sample, and of ``sensitivity_s2.csv``.
 COLUMNS = ("factor", "S1", "S1_conf", "ST", "ST_conf")

@@ -39,9 +39,9 @@ import numpy as np
 import pandas as pd
 
 from panto_doe.doe.analysis.anova import AnovaResult
-from panto_doe.doe.analysis.effects import EffectsResult
 from panto_doe.doe.analysis.lenth import LenthResult
 from panto_doe.doe.analysis.terms import model_matrix
+from panto_doe.doe.analysis.two_level_effects import EffectsResult
 
 SOFTWARE_NOTE = (
     "Reference defaults: Minitab gives an unreplicated saturated 2^k no p-values and judges "

@@ -27,8 +27,8 @@ from panto_doe.doe.designs import (
 from panto_doe.doe.designs.definitive_screening import DEFINITIVE_SCREENING
 from panto_doe.doe.designs.design import Design, DesignType, OptionsProblem
 from panto_doe.doe.designs.fractional_factorial import minimum_aberration_generators
-from panto_doe.doe.designs.morris import MORRIS
-from panto_doe.doe.designs.sobol import SOBOL
+from panto_doe.doe.designs.morris_design import MORRIS
+from panto_doe.doe.designs.sobol_design import SOBOL
 from panto_doe.doe.factors import Factor
 from panto_doe.errors import InputError
 from panto_doe.schema_base import NAME_PATTERN, StrictModel

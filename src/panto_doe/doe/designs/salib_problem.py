@@ -3,8 +3,9 @@ stored with the design (``Design.info["salib_problem"]``), so that its analysis 
 very definition the sample was drawn from (SALib's ``problem`` dictionary: ``num_vars``,
 ``names``, ``bounds``).
 
-The designs of SALib samples (:mod:`.sobol`, :mod:`.morris`) keep SALib's row order as the
-standard order: their analyses read the responses in that order (:func:`ordered_runs`).
+The designs of SALib samples (:mod:`.sobol_design`, :mod:`.morris_design`) keep SALib's row
+order as the standard order: their analyses read the responses in that order
+(:func:`ordered_runs`).
 
 References
 ----------
