@@ -450,7 +450,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
     overrides = tools.parse_assignments(args.assignments)
     try:
-        out_dir, result = tools.simulate(
+        out_dir, result = tools.simulate_to_folder(
             args.out,
             speed_kmh=args.speed,
             parameter_set=args.param_set,

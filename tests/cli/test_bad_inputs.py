@@ -17,7 +17,7 @@ import pytest
 
 from panto_doe.cli import EXIT_BAD_INPUT, main
 from panto_doe.errors import InputError
-from panto_doe.study import simulate
+from panto_doe.study import simulate_to_folder
 
 TABLE = "T,y\n1,2\n-1,3\n1,4\n-1,5\n1,2\n"
 TINY = Path(__file__).parent / "data" / "tiny_2x2.yaml"
@@ -115,6 +115,6 @@ def test_simulate_names_an_unknown_figure_format(tmp_path: Path) -> None:
     code, err = _run(["simulate", "--speed", "220", "--figure", "gif", "--out", str(tmp_path)])
     assert code == EXIT_BAD_INPUT and "gif" in err and "png" in err and "none" in err
     with pytest.raises(InputError, match="figure") as raised:
-        simulate(tmp_path / "api", speed_kmh=220.0, figure="gif")
+        simulate_to_folder(tmp_path / "api", speed_kmh=220.0, figure="gif")
     assert raised.value.value == "gif" and "both" in str(raised.value.allowed)
     assert not (tmp_path / "api").exists()  # refused before the output folder is made

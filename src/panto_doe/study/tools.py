@@ -110,7 +110,7 @@ def _run_conditions(
         ) from None
 
 
-def simulate(
+def simulate_to_folder(
     out: str | Path,
     *,
     speed_kmh: float,
