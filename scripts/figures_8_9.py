@@ -35,8 +35,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from panto_doe.doe.plots import new_figure, save_figure
 from panto_doe.doe.runner import run_batch
+from panto_doe.figure_files import new_figure, save_figure
 from panto_doe.io import atomic_write_text
 from panto_doe.model import evaluate, load_parameter_set
 from panto_doe.model.parameters import PARAMETER_SET_DIR

@@ -1,4 +1,4 @@
-"""``plots.save_figure``: one tight-box measurement for both formats, the same PNG as
+"""``figure_files.save_figure``: one tight-box measurement for both formats, the same PNG as
 matplotlib's own ``bbox_inches="tight"``, the same bytes for the same figure."""
 
 from __future__ import annotations
@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from panto_doe.doe import plots
+from panto_doe import figure_files as plots
 
 
 def _figure() -> Figure:

@@ -23,7 +23,8 @@ from panto_doe.doe import (
 from panto_doe.doe.analysis.factorial import estimable_pairs
 from panto_doe.doe.analysis.verdict import pooling_check, short_aliases, term_verdicts
 from panto_doe.doe.designs import fold_over, fractional_factorial
-from panto_doe.doe.plots import new_figure, place_labels
+from panto_doe.doe.plots import place_labels
+from panto_doe.figure_files import new_figure
 from panto_doe.io import dumps_strict
 
 DATA = Path(__file__).parent / "data"

@@ -4,7 +4,8 @@ Figures are ``matplotlib.figure.Figure`` objects on an explicit Agg canvas, neve
 no global figure state, no GUI backend, nothing left open after a figure is saved.
 
 Every function takes an output *stem* (``out/half_normal``) and returns the written paths
-(``out/half_normal.png``, ``out/half_normal.svg``); files are written atomically.
+(``out/half_normal.png``, ``out/half_normal.svg``), written by
+:func:`panto_doe.figure_files.save_figure`.
 
 References
 ----------
@@ -17,7 +18,6 @@ Sections 3.4 (residual plots), 5.3 (interaction plots), 11.3 (contour plots).
 
 from __future__ import annotations
 
-import io
 import itertools
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -25,13 +25,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib import rc_context, rcParams
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 from matplotlib.transforms import Bbox
 
-from panto_doe.io import atomic_write_bytes
+from panto_doe.figure_files import new_figure, save_figure
 
 if TYPE_CHECKING:  # annotations only: analysis imports this module to write its figures,
     # and a figure of a single run (panto-doe simulate --figure) needs no pandas
@@ -41,56 +39,6 @@ if TYPE_CHECKING:  # annotations only: analysis imports this module to write its
     from panto_doe.doe.analysis.lenth import LenthResult
     from panto_doe.doe.analysis.response_surface import ResponseSurfaceResult
     from panto_doe.doe.analysis.two_level_effects import EffectsResult
-
-FORMATS = ("png", "svg")
-DPI = 110
-#: File metadata: no date stamp in the SVG, and with :data:`FIXED_IDS` its element ids are
-#: fixed too, so the same figure gives the same bytes in every run.
-METADATA = {"png": {"Software": "panto_doe"}, "svg": {"Date": None}}
-FIXED_IDS = {"svg.hashsalt": "panto_doe"}
-
-
-def new_figure(figsize: tuple[float, float]) -> Figure:
-    """A figure on its own Agg canvas."""
-    fig = Figure(figsize=figsize)
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def save_figure(fig: Figure, stem: str | Path) -> list[Path]:
-    """Write ``fig`` as ``stem.png`` and ``stem.svg`` atomically and release it (the same
-    bytes for the same figure, :data:`METADATA`).
-
-    Both are cropped to the figure's tight bounding box, measured once with the PNG's
-    renderer: ``savefig(bbox_inches="tight")`` would lay the figure out once more for each
-    format (a third of the time of writing both). The PNG is the same; the SVG's page may
-    differ from a box measured with its own text metrics by a fraction of a point.
-    """
-    fig.set_dpi(DPI)
-    box = fig.get_tightbbox(fig.canvas.get_renderer()).padded(rcParams["savefig.pad_inches"])
-    paths = write_files(fig, stem, FORMATS, DPI, bbox_inches=box)
-    fig.clear()
-    return paths
-
-
-def write_files(
-    fig: Figure,
-    stem: str | Path,
-    formats: Sequence[str],
-    dpi: float,
-    bbox_inches: Bbox | None = None,
-) -> list[Path]:
-    """Write ``fig`` as ``stem.FORMAT`` for each of ``formats``, atomically, the same bytes
-    for the same figure (:data:`METADATA`, :data:`FIXED_IDS`); return the paths."""
-    paths = []
-    with rc_context(FIXED_IDS):
-        for fmt in formats:
-            buffer = io.BytesIO()
-            fig.savefig(
-                buffer, format=fmt, dpi=dpi, bbox_inches=bbox_inches, metadata=METADATA[fmt]
-            )
-            paths.append(atomic_write_bytes(Path(f"{stem}.{fmt}"), buffer.getvalue()))
-    return paths
 
 
 def half_normal_scores(m: int) -> np.ndarray:

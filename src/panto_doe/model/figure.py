@@ -7,28 +7,18 @@ body extents, joint positions, suspension end points and catenary-mass positions
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from panto_doe.io import atomic_write_bytes
+from panto_doe.figure_files import new_figure, write_figure
 from panto_doe.model.assembly import build_model
 from panto_doe.model.catenary import fe
 from panto_doe.model.catenary import lumped as cat
 from panto_doe.model.forces import NUMPY_MATH
 from panto_doe.model.parameters import Parameters
 from panto_doe.model.run import RunConditions
-
-
-def _figure(figsize: tuple[float, float]) -> Figure:
-    """A figure on its own Agg canvas: no pyplot, no global backend switch at import."""
-    fig = Figure(figsize=figsize)
-    FigureCanvasAgg(fig)
-    return fig
-
 
 BODY_COLOURS = {
     "lower_arm": "tab:blue",
@@ -52,7 +42,7 @@ def model_figure(
         drawing = model.drawing
     finally:
         model.reset()
-    fig = _figure((9, 7))
+    fig = new_figure((9, 7))
     ax = fig.add_subplot(projection="3d")
     for name, body in drawing["bodies"].items():
         p0, p1 = body["extent"]
@@ -104,9 +94,7 @@ def model_figure(
     ax.view_init(elev=18, azim=-60)
     ax.set_title(f"panto_doe model ({parameters.name}, {run.configuration})")
     ax.legend(loc="upper left", fontsize=7)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120, bbox_inches="tight")
-    return atomic_write_bytes(path, buffer.getvalue())
+    return _write_png(fig, path)
 
 
 def line_figure(parameters: Parameters, n_spans: int = 2, path: str | Path = "line.png") -> Path:
@@ -116,7 +104,7 @@ def line_figure(parameters: Parameters, n_spans: int = 2, path: str | Path = "li
     cp, x = parameters.catenary, design.mesh.x_m
     q = design.q_m.reshape(-1, 4)
     contact, messenger = 1e3 * q[:, fe.CW_W], 1e3 * (q[:, fe.MW_W] + cp.encumbrance_m)
-    fig = _figure((9, 3.6))
+    fig = new_figure((9, 3.6))
     ax = fig.subplots()
     ax.plot(x, messenger, color="tab:blue", lw=1.2, label="messenger wire")
     ax.plot(x, contact, color="goldenrod", lw=1.5, label="contact wire")
@@ -136,6 +124,10 @@ def line_figure(parameters: Parameters, n_spans: int = 2, path: str | Path = "li
     ax.set_title(f"{parameters.name}: static shape under gravity (presag {1e3 * cp.presag_m:g} mm)")
     ax.grid(alpha=0.3)
     ax.legend(loc="center right", fontsize=7)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=120, bbox_inches="tight")
-    return atomic_write_bytes(path, buffer.getvalue())
+    return _write_png(fig, path)
+
+
+def _write_png(fig: Figure, path: str | Path) -> Path:
+    """``fig`` as the PNG ``path`` (its suffix, ``.png``, is the format's), tight-cropped."""
+    target = Path(path)
+    return write_figure(fig, target.with_suffix(""), ("png",), dpi=120, bbox_inches="tight")[0]

@@ -10,7 +10,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from panto_doe.report.figures import FIGURE_SIZE_IN, save_figure
+from panto_doe.figure_files import write_figure
+from panto_doe.report.figures import FIGURE_SIZE_IN
 from panto_doe.report.page import image as _image
 from panto_doe.report.page import table as _table
 from panto_doe.report.page import write_page
@@ -70,8 +71,8 @@ def comparison_sections(
 ) -> list[str]:
     """The sections of the comparison with the paper; its two figures go into ``out_dir``."""
     labels = list(summary)
-    scatter = save_figure(runs_scatter_figure(runs, labels), out_dir, "table3_runs")[0]
-    bars = save_figure(effects_figure(effects, labels), out_dir, "table3_effects")[0]
+    scatter = write_figure(runs_scatter_figure(runs, labels), out_dir / "table3_runs")[0]
+    bars = write_figure(effects_figure(effects, labels), out_dir / "table3_effects")[0]
     sections = [
         "<h1>The paper's Table 3 beside the models</h1>",
         "<p>Signs are compared with the effects recomputed from the paper's 16 values (its "

@@ -1,19 +1,18 @@
 """Figures of single runs, speed sweeps and the Table 3 comparison (PNG and SVG).
 
-Figures are built on :class:`matplotlib.figure.Figure` (no pyplot state, no GUI backend) and
-written atomically; SVGs are made reproducible by a fixed hash salt and no date stamp.
+Figures are built on :class:`matplotlib.figure.Figure` (no pyplot state, no GUI backend);
+the callers write them with :func:`panto_doe.figure_files.write_figure`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
-from pathlib import Path
+from collections.abc import Mapping
 from typing import TYPE_CHECKING
 
 import numpy as np
 from matplotlib.figure import Figure
 
-from panto_doe.doe.plots import place_labels, write_files
+from panto_doe.doe.plots import place_labels
 from panto_doe.report.criteria import (
     EN50367_MIN_SPEED_KMH,
     SIGMA_LIMIT_RATIO,
@@ -24,16 +23,7 @@ if TYPE_CHECKING:  # annotations only: a single run's figure is drawn without pa
     import pandas as pd
     from matplotlib.axes import Axes
 
-PNG_DPI = 110
 FIGURE_SIZE_IN = (7.5, 4.2)
-
-
-def save_figure(
-    figure: Figure, out_dir: Path, stem: str, formats: Sequence[str] = ("png", "svg")
-) -> list[Path]:
-    """Write ``stem.png`` and ``stem.svg`` (or the ``formats`` given) into ``out_dir``;
-    return the paths written."""
-    return write_files(figure, out_dir / stem, formats, PNG_DPI)
 
 
 def contact_force_figure(

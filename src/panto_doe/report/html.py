@@ -20,6 +20,7 @@ from typing import Any
 import pandas as pd
 
 from panto_doe.errors import InputError
+from panto_doe.figure_files import write_figure
 from panto_doe.report import figures
 from panto_doe.report.criteria import criteria_table
 from panto_doe.report.optimization import desirability_key, desirability_section, ridge_section
@@ -195,8 +196,8 @@ def _sweeps(runs: pd.DataFrame, out_dir: Path) -> str:
         return "<p>The run table lacks the total-force statistics for a sweep plot.</p>"
     group = "case" if "case" in ok and ok["case"].nunique() > 1 else None
     figure_dir = out_dir / FIGURES_DIR
-    figures.save_figure(figures.speed_sweep_figure(ok, group), figure_dir, "speed_sweep")
-    figures.save_figure(figures.sigma_ratio_figure(ok, group), figure_dir, "sigma_ratio")
+    write_figure(figures.speed_sweep_figure(ok, group), figure_dir / "speed_sweep")
+    write_figure(figures.sigma_ratio_figure(ok, group), figure_dir / "sigma_ratio")
     return (
         "<h2>Speed sweep</h2>"
         + _image(
@@ -231,7 +232,7 @@ def _reference(out_dir: Path) -> str:
         return ""
     same = int(comparison["same_sign"].fillna(False).sum())
     figure_dir = out_dir / FIGURES_DIR
-    figures.save_figure(figures.reference_effects_figure(comparison), figure_dir, "table3")
+    write_figure(figures.reference_effects_figure(comparison), figure_dir / "table3")
     parts = [
         "<h3>Beside the paper's Table 3</h3>",
         f"<p>{html.escape(typo_note(comparison))}</p>",
@@ -242,9 +243,7 @@ def _reference(out_dir: Path) -> str:
     runs = _read_csv(out_dir / TABLE3_RUNS_FILE)
     agreement = _read_json(out_dir / TABLE3_AGREEMENT_FILE)
     if runs is not None and agreement is not None:
-        figures.save_figure(
-            figures.reference_runs_figure(runs, agreement), figure_dir, "table3_runs"
-        )
+        write_figure(figures.reference_runs_figure(runs, agreement), figure_dir / "table3_runs")
         parts.append(
             f"<p>Per run ({agreement['n_runs']} of 16): Pearson r = "
             f"{_num(agreement['pearson_r'])}, Spearman ρ = {_num(agreement['spearman_rho'])}, "
@@ -466,7 +465,7 @@ def _analysis(folder: Path, response: str, reference: bool, out_dir: Path) -> st
         parts.append("<h3>sensitivity</h3>" + _table(indices))
         stem = f"sensitivity_{response}".replace(".", "_")
         figure, caption = _sensitivity_figure(indices, response)
-        figures.save_figure(figure, out_dir / FIGURES_DIR, stem)
+        write_figure(figure, out_dir / FIGURES_DIR / stem)
         parts.append(_image(out_dir / FIGURES_DIR / f"{stem}.png", f"{response}: {caption}"))
     for note in sorted(folder.glob("*.txt")):
         if note.name == ANALYSIS_ERRORS_FILE:

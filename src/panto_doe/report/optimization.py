@@ -11,7 +11,7 @@ from typing import Any
 import pandas as pd
 from matplotlib.figure import Figure
 
-from panto_doe.report.figures import save_figure
+from panto_doe.figure_files import write_figure
 from panto_doe.report.page import image, table
 from panto_doe.results_folder import DESIRABILITY_FILE, RIDGE_FILE
 
@@ -57,7 +57,7 @@ def ridge_section(folder: Path, response: str, figures_dir: Path, unit: str | No
         c[: -len("_coded")] for c in ridge.columns if c.endswith("_coded") and c != "radius_coded"
     ]
     stem = f"ridge_{response}".replace(".", "_")
-    png = save_figure(ridge_figure(ridge, factors, response, unit), figures_dir, stem)[0]
+    png = write_figure(ridge_figure(ridge, factors, response, unit), figures_dir / stem)[0]
     u = f" {unit}" if unit else ""
     edge = ridge[ridge["radius_coded"] == ridge["radius_coded"].max()].set_index("sense")
     lines = [

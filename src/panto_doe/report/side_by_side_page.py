@@ -11,7 +11,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from panto_doe.report.figures import FIGURE_SIZE_IN, save_figure
+from panto_doe.figure_files import write_figure
+from panto_doe.report.figures import FIGURE_SIZE_IN
 from panto_doe.report.page import image, table
 
 SHOWN_TERMS = 15
@@ -136,10 +137,9 @@ def side_by_side_sections(
         parts.append(_differences(response, item, labels))
         effects = _read(out_dir, "effects", response)
         if effects is not None:
-            png = save_figure(
+            png = write_figure(
                 effects_figure(effects, labels, response, item.get("unit")),
-                out_dir,
-                f"effects_{stem}",
+                out_dir / f"effects_{stem}",
             )
             parts += ["<h3>Effects and verdicts</h3>", table(effects), image(png[0], "effects")]
         anova = _read(out_dir, "anova", response)
@@ -147,7 +147,7 @@ def side_by_side_sections(
             parts += ["<h3>ANOVA</h3>", table(anova)]
         runs = _read(out_dir, "runs", response)
         if runs is not None:
-            png = save_figure(runs_figure(runs, labels, response), out_dir, f"runs_{stem}")
+            png = write_figure(runs_figure(runs, labels, response), out_dir / f"runs_{stem}")
             parts += ["<h3>Per design point</h3>", image(png[0], "runs"), table(runs)]
         sections.append("".join(parts))
     return sections

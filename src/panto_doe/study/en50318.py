@@ -108,10 +108,11 @@ def validate_reference(
     """
     # deferred: panto_doe.model is slow to import (scipy, the catenary kinds),
     # the report matplotlib
+    from panto_doe.figure_files import write_figure
     from panto_doe.model import RunConditions, load_parameter_set, simulate
     from panto_doe.model.filters import lowpass
     from panto_doe.report.en50318_page import support_uplift_figure, validation_report
-    from panto_doe.report.figures import contact_force_figure, save_figure
+    from panto_doe.report.figures import contact_force_figure
 
     ranges = load_ranges()
     parameters = load_parameter_set(parameter_set).with_overrides(dict(overrides or {}))
@@ -139,14 +140,14 @@ def validate_reference(
         fig = contact_force_figure(ts, result.metrics, window, {label: smooth})
         figures.append(
             (
-                save_figure(fig, folder, f"contact_force_{stem}")[0],
+                write_figure(fig, folder / f"contact_force_{stem}")[0],
                 f"Contact force at {speed} km/h (raw, and 0-20 Hz as the statistics use it)",
             )
         )
         fig = support_uplift_figure(result.timeseries, span, run.eval_spans)
         figures.append(
             (
-                save_figure(fig, folder, f"uplift_{stem}")[0],
+                write_figure(fig, folder / f"uplift_{stem}")[0],
                 f"Contact-wire uplift at the supports, {speed} km/h",
             )
         )

@@ -191,10 +191,11 @@ def write_run_figure(
 ) -> None:
     """Write the contact-force figure of one run (evaluation window ``window_m`` shaded)."""
     # deferred: the report's figures load matplotlib, not needed without one
-    from panto_doe.report.figures import contact_force_figure, save_figure
+    from panto_doe.figure_files import write_figure
+    from panto_doe.report.figures import contact_force_figure
 
     figure = contact_force_figure(result.columns, result.metrics, window_m)
-    save_figure(figure, folder, "contact_force", formats)
+    write_figure(figure, folder / "contact_force", formats)
 
 
 def analyze(
