@@ -19,6 +19,8 @@ LOCK_FORMAT = 1
 DESIGN_FILE = "design.csv"
 DESIGN_CODED_FILE = "design_coded.csv"
 RUNS_FILE = "runs.csv"
+#: The current-collection criteria of every finished run (written with the run table).
+CRITERIA_FILE = "criteria.csv"
 REPORT_FILE = "report.html"
 FIGURES_DIR = "figures"
 CACHE_DIR = "cache"

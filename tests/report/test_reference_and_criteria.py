@@ -7,13 +7,14 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from panto_doe.report.criteria import criteria_table, en50367_target_mean_force_N
+from panto_doe.report.criteria import en50367_target_mean_force_N
 from panto_doe.report.reference import (
     TABLE3_PRINTED_EFFECTS_N,
     compare_effects,
     effects_from_values,
     normalise_term,
 )
+from panto_doe.study.criteria import criteria_table
 
 
 def test_table3_values_reproduce_the_printed_effects() -> None:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -21,8 +22,10 @@ from panto_doe.report.reference import (
     run_agreement,
     typo_note,
 )
+from panto_doe.results_folder import CRITERIA_FILE
 from panto_doe.study import design, validate
 from panto_doe.study.analysis import analyse
+from panto_doe.study.criteria import write_criteria
 from panto_doe.study.side_by_side import _agreement as side_by_side_agreement
 
 STUDIES = Path(__file__).parents[2] / "studies"
@@ -45,6 +48,7 @@ def fill(study: str, out: Path, response) -> Path:
     runs["total.stat_min_N"] = runs["total.mean_N"] - 3 * runs["total.std_N"]
     runs["status"] = "ok"
     runs.to_csv(folder / "runs.csv", index=False)
+    write_criteria(folder, runs)  # as the pipeline does beside the run table
     loaded, table = validate(STUDIES / f"{study}.yaml")
     analyse(loaded, folder, runs, table)
     build_report(folder)
@@ -139,6 +143,22 @@ def test_compare_runs_with_a_failed_run() -> None:
     assert agreement["n_runs"] == 15
     assert agreement["pearson_r"] == pytest.approx(1.0)
     assert agreement["spearman_rho"] == pytest.approx(1.0)
+
+
+def test_the_report_renders_the_criteria_the_study_wrote(seed_folder: Path, tmp_path: Path):
+    """The report computes no criteria: it shows the table of ``criteria.csv``."""
+    folder = tmp_path / "copy"
+    shutil.copytree(seed_folder, folder)
+    table = pd.read_csv(folder / CRITERIA_FILE)
+    n = len(pd.read_csv(folder / "runs.csv"))
+    assert len(table) == n
+    assert f"fails in {int((~table['no_contact_loss_risk']).sum())} of {n} runs" in (
+        folder / "report.html"
+    ).read_text(encoding="utf-8")
+    table["no_contact_loss_risk"] = False
+    (folder / CRITERIA_FILE).write_text(table.to_csv(index=False), encoding="utf-8")
+    build_report(folder)
+    assert f"fails in {n} of {n} runs" in (folder / "report.html").read_text(encoding="utf-8")
 
 
 def test_verdict_section_and_key_line(seed_folder: Path) -> None:

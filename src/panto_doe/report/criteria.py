@@ -1,4 +1,5 @@
-"""Current-collection quality criteria applied to run results.
+"""Current-collection quality criteria: their limits and the EN 50367 target (the table of
+every run's criteria is computed by :mod:`panto_doe.study.criteria`).
 
 * Criterion of the paper (Larsson & Drugge, Eq. 1, after Scott & Cook 1996): contact loss is likely
   when F_m − 3σ < 0, so the pass condition is F_m − 3σ > 0.
@@ -16,12 +17,7 @@ Commission Regulation (EU) No 1301/2014 (TSI Energy), 4.2.11: σ_max = 0.3 F_m.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
-
-if TYPE_CHECKING:
-    import pandas as pd
 
 #: EN 50367 AC target: coefficient of v² [N/(km/h)²] and constant [N].
 EN50367_V2_COEFFICIENT_N_PER_KMH2 = 0.00097
@@ -36,39 +32,3 @@ def en50367_target_mean_force_N(speed_kmh: np.ndarray | float) -> np.ndarray:
     """EN 50367 target mean contact force for AC lines, 0.00097 v² + 70 N."""
     speed = np.asarray(speed_kmh, dtype=float)
     return EN50367_V2_COEFFICIENT_N_PER_KMH2 * speed**2 + EN50367_CONSTANT_N
-
-
-def criteria_table(runs: pd.DataFrame, signal: str = "total") -> pd.DataFrame:
-    """Per run: F_m, σ, F_m − 3σ, σ / F_m and whether each criterion passes.
-
-    Parameters
-    ----------
-    runs : DataFrame
-        Run table with ``{signal}.mean_N`` and ``{signal}.std_N``.
-    signal : str
-        ``total`` (sum of both strips), ``front`` or ``rear``.
-
-    Returns
-    -------
-    DataFrame
-        Columns ``run_id``, ``mean_N``, ``std_N``, ``stat_min_N`` (F_m − 3σ), ``std_ratio``
-        (σ / F_m), ``no_contact_loss_risk`` (F_m − 3σ > 0), ``std_within_0.3_mean``.
-    """
-    # deferred: pandas is slow to import; the figures import this module for its limits
-    import pandas as pd
-
-    mean = runs[f"{signal}.mean_N"].astype(float)
-    std = runs[f"{signal}.std_N"].astype(float)
-    stat_min = mean - 3.0 * std
-    ratio = std / mean
-    return pd.DataFrame(
-        {
-            "run_id": runs["run_id"],
-            "mean_N": mean,
-            "std_N": std,
-            "stat_min_N": stat_min,
-            "std_ratio": ratio,
-            "no_contact_loss_risk": stat_min > 0.0,
-            "std_within_0.3_mean": ratio <= SIGMA_LIMIT_RATIO,
-        }
-    )

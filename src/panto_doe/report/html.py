@@ -22,7 +22,6 @@ import pandas as pd
 from panto_doe.errors import InputError
 from panto_doe.figure_files import write_figure
 from panto_doe.report import figures
-from panto_doe.report.criteria import criteria_table
 from panto_doe.report.optimization import desirability_key, desirability_section, ridge_section
 from panto_doe.report.page import ANOVA_TITLES, write_page
 from panto_doe.report.page import image as _image
@@ -34,6 +33,7 @@ from panto_doe.report.reference import (
 )
 from panto_doe.results_folder import (
     ANALYSIS_ERRORS_FILE,
+    CRITERIA_FILE,
     DESIGN_CODED_FILE,
     DESIGN_FILE,
     FIGURES_DIR,
@@ -62,6 +62,7 @@ _FOLDER_TABLES = (
     DESIGN_FILE,
     DESIGN_CODED_FILE,
     RUNS_FILE,
+    CRITERIA_FILE,
     TABLE3_COMPARISON_FILE,
     TABLE3_RUNS_FILE,
 )
@@ -171,13 +172,19 @@ def _failed(runs: pd.DataFrame, out_dir: Path) -> str:
     return text
 
 
-def _criteria(runs: pd.DataFrame) -> str:
-    if "total.mean_N" not in runs or "total.std_N" not in runs:
-        return "<p>The run table has no total.mean_N / total.std_N.</p>"
-    ok = runs[runs["status"] == "ok"]
-    table = criteria_table(ok)
-    keep = [c for c in ("case", "speed_kmh") if c in ok]
-    table = pd.concat([ok[keep].reset_index(drop=True), table.reset_index(drop=True)], axis=1)
+def _read_criteria(out_dir: Path) -> pd.DataFrame | None:
+    """The criteria table the study wrote (:mod:`panto_doe.study.criteria`), None without."""
+    table = _read_csv(out_dir / CRITERIA_FILE)
+    if table is not None:
+        for column in ("no_contact_loss_risk", "std_within_0.3_mean"):
+            table[column] = table[column].astype(bool)
+    return table
+
+
+def _criteria(out_dir: Path) -> str:
+    table = _read_criteria(out_dir)
+    if table is None:
+        return f"<p>No {CRITERIA_FILE}: the runs give no total.mean_N / total.std_N.</p>"
     loss = int((~table["no_contact_loss_risk"]).sum())
     sigma = int((~table["std_within_0.3_mean"]).sum())
     return (
@@ -492,9 +499,9 @@ def key_results(out_dir: Path) -> list[str]:
     items = []
     ok = runs[runs["status"] == "ok"]
     items.append(f"{len(ok)} of {len(runs)} runs finished.")
-    if {"total.mean_N", "total.std_N"} <= set(ok.columns) and len(ok):
-        table = criteria_table(ok)
-        risky = ok["run_id"][~table["no_contact_loss_risk"].to_numpy()].tolist()
+    table = _read_criteria(out_dir)
+    if table is not None and len(table):
+        risky = table["run_id"][~table["no_contact_loss_risk"].to_numpy()].tolist()
         items.append(
             f"Contact-loss risk F_m − 3σ ≤ 0 in {len(risky)} run(s)"
             + (
@@ -651,7 +658,7 @@ def build_report(out_dir: Path) -> Path:
             "<h2>Runs</h2>" + _table(runs.drop(columns=["error"], errors="ignore")),
             "<h2>Failed runs</h2>" + _failed(runs, out_dir),
             _kept_timeseries(out_dir),
-            "<h2>Criteria</h2>" + _criteria(runs),
+            "<h2>Criteria</h2>" + _criteria(out_dir),
             _sweeps(runs, out_dir),
         ]
         responses = list(study["responses"])

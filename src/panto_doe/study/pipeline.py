@@ -40,6 +40,7 @@ from panto_doe.results_folder import (
 )
 from panto_doe.study.analysis import analyse, analyses_of
 from panto_doe.study.binding import DesignTable, design_table, run_inputs
+from panto_doe.study.criteria import write_criteria
 from panto_doe.study.loading import LoadedStudy, load_parameters, load_study
 from panto_doe.study.lock import lock_document, step_warning, write_lock
 from panto_doe.study.output_files import clear_study_files
@@ -297,6 +298,7 @@ def execute(
         )
     runs = run_table(table, batch)
     write_table(out_dir / RUNS_FILE, runs)
+    write_criteria(out_dir, runs)
     return runs, failed_cached
 
 
