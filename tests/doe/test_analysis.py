@@ -304,7 +304,7 @@ def test_residual_histogram_of_a_nine_run_ccd_shows_its_shape():
 def test_residuals_are_plotted_against_the_run_order_of_the_table(tmp_path, monkeypatch):
     """The 'residuals vs run order' panel uses the table's run_order column (the order the
     runs were made in), not the row order: a time trend shows only in run order."""
-    from panto_doe.doe.analysis import factorial
+    from panto_doe.doe.analysis import factorial, factorial_files
 
     d = full_factorial_2level([Factor(n, -1.0, 1.0) for n in "ABC"], seed=3)
     data = d.natural.copy()
@@ -315,9 +315,9 @@ def test_residuals_are_plotted_against_the_run_order_of_the_table(tmp_path, monk
         seen["run_order"] = run_order
         return []
 
-    monkeypatch.setattr(factorial, "residual_plots", record)
+    monkeypatch.setattr(factorial_files, "residual_plots", record)
     result = factorial.analyze_factorial(data, list("ABC"), "y", pooling="order", pool_order=2)
-    factorial.write_analysis(result, tmp_path)
+    factorial_files.write_analysis(result, tmp_path)
     used = result.effects.data
     assert list(seen["run_order"]) == list(used["run_order"].astype(float))
     assert list(used["run_order"]) != sorted(used["run_order"])  # randomised: rows differ

@@ -78,7 +78,7 @@ def _factorial(
     figures are added to ``figures``, to be drawn later."""
     # deferred: doe.analysis loads statsmodels, scipy.stats and matplotlib
     from panto_doe.doe.analysis import analyze_factorial, write_analysis
-    from panto_doe.doe.analysis.factorial import figure_jobs
+    from panto_doe.doe.analysis.factorial_files import figure_jobs
 
     names = [f.name for f in loaded.study.factors]
     coded = table.coded[["run_id", "std_order", *names]]  # type: ignore[index]  # factorial

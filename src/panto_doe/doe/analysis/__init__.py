@@ -2,13 +2,8 @@
 (SRC/PCC/PRCC of Latin hypercubes, Sobol' indices and Morris screening of SALib samples)."""
 
 from panto_doe.doe.analysis.anova import AnovaResult, factorial_anova, fit_ols
-from panto_doe.doe.analysis.factorial import (
-    FactorialAnalysis,
-    analyze_factorial,
-    analyze_table,
-    code_two_level,
-    write_analysis,
-)
+from panto_doe.doe.analysis.factorial import FactorialAnalysis, analyze_factorial, code_two_level
+from panto_doe.doe.analysis.factorial_files import analyze_table, write_analysis
 from panto_doe.doe.analysis.lenth import LenthResult, lenth
 from panto_doe.doe.analysis.morris import morris_indices
 from panto_doe.doe.analysis.response_surface import ResponseSurfaceResult, fit_response_surface
