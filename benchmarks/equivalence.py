@@ -104,10 +104,19 @@ def measure(folder: Path) -> dict[str, float]:
     return out
 
 
-def differences(before: dict[str, float], after: dict[str, float]) -> list[str]:
-    """Names missing on one side or differing by more than the tolerance."""
+def differences(
+    before: dict[str, float], after: dict[str, float], new_files: tuple[str, ...] = ()
+) -> list[str]:
+    """Names missing on one side or differing by more than the tolerance; the numbers of a
+    file named in ``new_files`` (one the changed checkout adds) may be on the after side
+    only."""
+    added = set(after) - set(before)
     lines = [f"only before: {k}" for k in sorted(set(before) - set(after))]
-    lines += [f"only after: {k}" for k in sorted(set(after) - set(before))]
+    lines += [
+        f"only after: {k}"
+        for k in sorted(added)
+        if not any(f"/{name}[" in k or f"/{name}." in k for name in new_files)
+    ]
     for key in sorted(set(before) & set(after)):
         a, b = before[key], after[key]
         same_nan = math.isnan(a) and math.isnan(b)
@@ -122,6 +131,13 @@ def main() -> int:
     group.add_argument("--write", type=Path, help="write the numbers to this JSON file")
     group.add_argument("--against", type=Path, help="compare the numbers with this JSON file")
     parser.add_argument("--keep", type=Path, help="keep the results folders here (new folder)")
+    parser.add_argument(
+        "--new-file",
+        action="append",
+        default=[],
+        help="a file the changed checkout adds (e.g. criteria.csv): its numbers are listed, "
+        "not counted as a difference (repeatable)",
+    )
     args = parser.parse_args()
     if args.keep:
         args.keep.mkdir(parents=True)
@@ -134,8 +150,15 @@ def main() -> int:
         print(f"{len(numbers)} numbers written to {args.write}")
         return 0
     before = json.loads(args.against.read_text(encoding="utf-8"))
-    lines = differences(before, numbers)
-    print("\n".join(lines) if lines else f"{len(numbers)} numbers agree to {RELATIVE_TOLERANCE}")
+    lines = differences(before, numbers, tuple(args.new_file))
+    common = len(set(before) & set(numbers))
+    added = len(set(numbers) - set(before))
+    print(
+        "\n".join(lines)
+        if lines
+        else f"{common} numbers agree to {RELATIVE_TOLERANCE} relative; {added} new "
+        f"(in {', '.join(args.new_file) or 'no new file'})"
+    )
     return 1 if lines else 0
 
 

@@ -145,10 +145,10 @@ def _add_frame(
 ) -> tuple[Any, np.ndarray]:
     """Frame bodies and joints, shifted ``dx_m`` along the line, names prefixed ``prefix``;
     returns the head body and the head-pivot position E (3D)."""
-    fr, hd = groups.frame, groups.head
+    frame, head = groups.frame, groups.head
     shift = np.array([dx_m, 0.0, 0.0])
     A, B, E, D, A2, G, H = (_xz(pt) + shift for pt in (g.A, g.B, g.E, g.D, g.A2, g.G, g.H))
-    width, tube = fr.arm_lateral_width_m, 0.05
+    width, tube = frame.arm_lateral_width_m, 0.05
     ground = b.ground
 
     def arm(name: str, p0: np.ndarray, p1: np.ndarray, mass: float, w: float) -> Any:
@@ -163,25 +163,25 @@ def _add_frame(
             extent=(p0, p1),
         )
 
-    lower = arm("lower_arm", A, B, fr.lower_arm_mass_kg, width)
-    upper = arm("upper_arm", B, E, fr.upper_arm_mass_kg, width)
+    lower = arm("lower_arm", A, B, frame.lower_arm_mass_kg, width)
+    upper = arm("upper_arm", B, E, frame.upper_arm_mass_kg, width)
     b.drawing["bodies"][prefix + "upper_arm"]["extent"] = (D, E)  # drawn with its lever beyond B
-    rod = arm("coupling_rod", A2, D, fr.coupling_rod_mass_kg, tube)
-    link = arm("levelling_link", G, H, fr.levelling_link_mass_kg, tube)
-    half_spacing = np.array([0.5 * hd.strip_spacing_m, 0.0, 0.0])
-    head = b.rigid_body(
+    rod = arm("coupling_rod", A2, D, frame.coupling_rod_mass_kg, tube)
+    link = arm("levelling_link", G, H, frame.levelling_link_mass_kg, tube)
+    half_spacing = np.array([0.5 * head.strip_spacing_m, 0.0, 0.0])
+    head_body = b.rigid_body(
         prefix + "head",
         E,
         np.eye(3),
-        hd.mass_kg,
-        np.diag([hd.roll_inertia_kgm2, hd.pitch_inertia_kgm2, hd.yaw_inertia_kgm2]),
+        head.mass_kg,
+        np.diag([head.roll_inertia_kgm2, head.pitch_inertia_kgm2, head.yaw_inertia_kgm2]),
         gravity=True,
         extent=(E - half_spacing, E + half_spacing),
     )
     y_axis = [0.0, 1.0, 0.0]
     b.joint("revolute", [ground, lower], A, axis=y_axis)
     b.joint("revolute", [lower, upper], B, axis=y_axis)
-    b.joint("revolute", [upper, head], E, axis=y_axis)
+    b.joint("revolute", [upper, head_body], E, axis=y_axis)
     # coupling rod and levelling link: spherical at one end, universal (twist about the rod
     # axis locked) at the other: 3 + 4 constraints remove exactly one DOF each
     b.joint("spherical", [ground, rod], A2)
@@ -195,28 +195,28 @@ def _add_frame(
     b.joint("spherical", [lower, link], G)
     b.joint(
         "generic",
-        [link, head],
+        [link, head_body],
         H,
         rotationMatrixAxes=_frame_along(H - G),
         constrainedAxes=[1, 1, 1, 1, 0, 0],
     )
     # frame damper (and hinge friction): acts between the base and the lower arm at
     # damper_lever_arm_m from the base hinge, along the tangent of that point's path
-    r = fr.damper_lever_arm_m
+    r = frame.damper_lever_arm_m
     u1 = (B - A) / np.linalg.norm(B - A)
     tangent = np.array([-u1[2], 0.0, u1[0]])
-    lower_local = np.array([r - 0.5 * fr.lower_arm_length_m, 0.0, 0.0])
+    lower_local = np.array([r - 0.5 * frame.lower_arm_length_m, 0.0, 0.0])
     stroke = b.relative_coordinate(ground, lower, A + r * u1, lower_local, tangent)
     frame_damper = b.coordinate_connector(
         [b.ground_coordinate, stroke],
-        _frame_law(fr),
+        _frame_law(frame),
         stiffness=0.0,
-        damping=fr.frame_damping_Ns_per_m if b.backend == "linear" else 0.0,
+        damping=frame.frame_damping_Ns_per_m if b.backend == "linear" else 0.0,
         offset=0.0,
     )
     b.drawing["joints"].append({"kind": "damper", "position": A + r * u1})
     b.sensor_object(prefix + "frame_damper_force_N", frame_damper, "Force")
-    return head, E
+    return head_body, E
 
 
 def _add_strip(
@@ -234,18 +234,17 @@ def _add_strip(
     ``carrier`` is the head (full) or the ground (reduced), ``carrier_origin`` its reference
     position, ``pivot`` the head-pivot point E the strips are placed from.
     """
-    hd, hs = groups.head, groups.head_suspension
-    st = static
+    head, suspension = groups.head, groups.head_suspension
     reduced = b.run.configuration == "reduced"
-    top = pivot + np.array([x_offset_m, 0.0, hd.strip_height_above_pivot_m])
-    position = top - np.array([0.0, 0.0, st.suspension_compression_m])
-    half_length = np.array([0.0, 0.5 * hd.strip_length_m, 0.0])
+    top = pivot + np.array([x_offset_m, 0.0, head.strip_height_above_pivot_m])
+    position = top - np.array([0.0, 0.0, static.suspension_compression_m])
+    half_length = np.array([0.0, 0.5 * head.strip_length_m, 0.0])
     strip = b.rigid_body(
         f"{name}_strip",
         position,
         np.eye(3),
-        hd.strip_mass_kg,
-        _box_inertia(hd.strip_mass_kg, 0.04, hd.strip_length_m, 0.04),
+        head.strip_mass_kg,
+        _box_inertia(head.strip_mass_kg, 0.04, head.strip_length_m, 0.04),
         gravity=True,
         extent=(position - half_length, position + half_length),
     )
@@ -256,21 +255,22 @@ def _add_strip(
         constrainedAxes=[1, 1, 0, 1, 1, 1] if reduced else [1, 1, 0, 0, 1, 1],
     )
     # suspensions: u = rise of the strip end above its top-stop point on the head (offset 0)
-    law = _suspension_law(hs)
+    law = _suspension_law(suspension)
     for side, y in zip(
-        SIDES, (hd.suspension_lateral_offset_m, -hd.suspension_lateral_offset_m), strict=True
+        SIDES, (head.suspension_lateral_offset_m, -head.suspension_lateral_offset_m), strict=True
     ):
         local_head = top - carrier_origin + np.array([0.0, y, 0.0])
         marker = b.relative_coordinate(
             carrier, strip, local_head, np.array([0.0, y, 0.0]), np.array([0, 0, 1.0])
         )
         linear = b.backend == "linear"
+        k = suspension.stiffness_N_per_m
         connector = b.coordinate_connector(
             [b.ground_coordinate, marker],
             law,
-            stiffness=hs.stiffness_N_per_m if linear else 0.0,
-            damping=hs.viscous_damping_Ns_per_m if linear else 0.0,
-            offset=hs.preload_N / hs.stiffness_N_per_m if linear and hs.stiffness_N_per_m else 0.0,
+            stiffness=k if linear else 0.0,
+            damping=suspension.viscous_damping_Ns_per_m if linear else 0.0,
+            offset=suspension.preload_N / k if linear and k else 0.0,
         )
         b.sensor_object(f"{name}_{side}_suspension_u", connector, "Displacement")
         b.sensor_object(f"{name}_{side}_suspension_f", connector, "Force")
@@ -293,7 +293,7 @@ def _add_strip(
         x0_m=x_offset_m,
         marker=contact_marker,
         position=(float(position[0]), 0.0, float(position[2])),
-        static_force_N=st.contact_force_per_strip_N,
+        static_force_N=static.contact_force_per_strip_N,
         set_lateral=set_lateral,
     )
 
@@ -322,16 +322,16 @@ def _add_one(
 ) -> list[ContactPoint]:
     if b.run.configuration == "full":
         geometry = frame_geometry(groups.frame)
-        head, E = _add_frame(b, groups, geometry, prefix, dx_m)
-        b.mbs.CreateForce(itemNumber=head, loadVector=[0.0, 0.0, static.uplift_force_N])
-        b.sensor_body(prefix + "head_position", head)
+        head_body, E = _add_frame(b, groups, geometry, prefix, dx_m)
+        b.mbs.CreateForce(itemNumber=head_body, loadVector=[0.0, 0.0, static.uplift_force_N])
+        b.sensor_body(prefix + "head_position", head_body)
         b.drawing.setdefault("geometry", geometry)
     else:
-        head, E = b.ground, np.array([dx_m, 0.0, REDUCED_PIVOT_HEIGHT_M])
+        head_body, E = b.ground, np.array([dx_m, 0.0, REDUCED_PIVOT_HEIGHT_M])
     origin = E if b.run.configuration == "full" else np.zeros(3)
     half = 0.5 * groups.head.strip_spacing_m
     contacts = [
-        _add_strip(b, groups, prefix + strip, head, origin, E, sign * half, static)
+        _add_strip(b, groups, prefix + strip, head_body, origin, E, sign * half, static)
         for strip, sign in zip(STRIPS, (1.0, -1.0), strict=True)
     ]
     return [dataclasses.replace(c, x0_m=c.x0_m + dx_m, head_offset_m=dx_m) for c in contacts]
