@@ -29,9 +29,9 @@ parameters:
     upper_arm_length_m: {value: 1.9, source: "assumed: WBL88-like single-arm geometry"}
     upper_arm_mass_kg: {value: 6.0, source: "assumed: light alloy upper arm"}
     upper_arm_extension_m: {value: 0.3, source: "assumed: lever of the upper arm beyond the elbow where the coupling rod acts"}
-    coupling_rod_base_z_m: {value: -0.2, source: "assumed: base pivot of the coupling rod 0.2 m below the lower-arm hinge; its x is solved for a vertical head path (model/geometry.py)"}
+    coupling_rod_base_z_m: {value: -0.2, source: "assumed: base pivot of the coupling rod 0.2 m below the lower-arm hinge; its x is solved for a vertical head path (model/pantograph/wbl88_geometry.py)"}
     coupling_rod_mass_kg: {value: 1.5, source: "assumed: steel rod"}
-    levelling_link_head_drop_m: {value: 0.12, source: "assumed: head-side link pin 0.12 m below the head pivot; the lower-arm pin is solved so the head stays level to first order (model/geometry.py)"}
+    levelling_link_head_drop_m: {value: 0.12, source: "assumed: head-side link pin 0.12 m below the head pivot; the lower-arm pin is solved so the head stays level to first order (model/pantograph/wbl88_geometry.py)"}
     levelling_link_mass_kg: {value: 0.8, source: "assumed: thin rod"}
     arm_lateral_width_m: {value: 0.5, source: "assumed: lateral spread of the arm hinges (3D drawing and joint frames)"}
   head:
