@@ -154,7 +154,7 @@ class Factor:
         return self.to_coded(np.asarray(levels, dtype=float))
 
     def _frozen_distribution(self) -> stats.rv_continuous | None:
-        from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+        from scipy import stats  # deferred: scipy.stats is slow to import
 
         if self.distribution == "uniform":
             return None

@@ -43,7 +43,7 @@ if TYPE_CHECKING:  # annotations only: analysis imports this module to write its
 
 def half_normal_scores(m: int) -> np.ndarray:
     """Half-normal quantiles Φ⁻¹(0.5 + 0.5 (i − 0.5) / m), i = 1..m (Daniel 1959)."""
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     return stats.norm.ppf(0.5 + 0.5 * (np.arange(1, m + 1) - 0.5) / m)
 
@@ -345,7 +345,7 @@ def residual_plots(
     The histogram has :func:`residual_bins` bins with outlined bars: equal neighbouring
     counts stay visible as separate bins instead of merging into one block.
     """
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     resid, fitted = anova.residuals, anova.fitted
     u = f" [{unit}]" if unit else ""

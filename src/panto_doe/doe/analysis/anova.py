@@ -176,7 +176,7 @@ def lack_of_fit_rows(
     x: pd.DataFrame, y: pd.Series, ss_resid: float, df_resid: float
 ) -> list[list[float | str]]:
     """``Lack of fit`` and ``Pure error`` rows when some factor settings are replicated."""
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     groups = y.groupby([x[c] for c in x.columns])
     ss_pe = float(groups.apply(lambda g: np.sum((g - g.mean()) ** 2)).sum())

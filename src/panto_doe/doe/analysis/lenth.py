@@ -72,7 +72,7 @@ def lenth(effects: Sequence[float] | np.ndarray, alpha: float = 0.05) -> LenthRe
     >>> round(r.pse, 4), round(r.me, 2)
     (2.625, 6.75)
     """
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     c = np.abs(np.asarray(effects, dtype=float))
     if c.ndim != 1 or len(c) < MIN_CONTRASTS or not np.all(np.isfinite(c)):

@@ -29,7 +29,7 @@ from panto_doe.errors import InputError
 
 
 def _partial_correlations(X: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     n, k = X.shape
     r = np.empty(k)
@@ -53,7 +53,7 @@ def lhs_sensitivity(data: pd.DataFrame, factors: Sequence[str], response: str) -
     DataFrame with columns term, src, pcc, pcc_p, prcc, prcc_p and the attribute
     ``attrs["r2"]`` (R² of the linear fit behind the SRC).
     """
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     factors = list(factors)
     missing = [c for c in (*factors, response) if c not in data]

@@ -125,7 +125,7 @@ def pooling_check(
     Returns one dictionary per pooled term: ``term``, ``ss`` (its extra sum of squares),
     ``share`` (of the error sum of squares), ``F``, ``p``, ``flagged``.
     """
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     pooled = list(anova.pooled_terms)
     if not pooled:
@@ -261,7 +261,7 @@ def verdict_table(
     """One row per term (columns :data:`VERDICT_COLUMNS`), largest |effect| first: its
     contrast's share of the sum of squares, Lenth's t and p, both tests' labels, the
     verdict."""
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     table, anova = decision.terms, decision.anova
     data = effects.data

@@ -29,7 +29,7 @@ def box_behnken(
         raise InputError(
             "a Box-Behnken design needs at least three factors", field="factors", value=len(factors)
         )
-    import pydoe  # deferred: pydoe imports scipy.stats (~0.8 s of every command's start-up)
+    import pydoe  # deferred: pydoe imports scipy.stats (slow to import)
 
     base = np.asarray(pydoe.bbdesign(len(factors), center=0), dtype=float)
     return assemble("box_behnken", factors, base, center_points=center_points, seed=seed)

@@ -66,7 +66,7 @@ def latin_hypercube(
         )
     seed = resolve_seed(seed)
     rng = np.random.default_rng(seed)
-    from scipy.stats import qmc  # deferred: scipy.stats is ~0.8 s of every command's start-up
+    from scipy.stats import qmc  # deferred: scipy.stats is slow to import
 
     sampler = qmc.LatinHypercube(d=len(factors), optimization=optimization, rng=rng)
     unit = sampler.random(n_runs)

@@ -37,7 +37,7 @@ def plackett_burman(
         As in :func:`~panto_doe.doe.designs.full_factorial.full_factorial_2level`.
     """
     factors = check_factors(factors)
-    import pydoe  # deferred: pydoe imports scipy.stats (~0.8 s of every command's start-up)
+    import pydoe  # deferred: pydoe imports scipy.stats (slow to import)
 
     matrix = np.asarray(pydoe.pbdesign(len(factors)), dtype=float)[:, : len(factors)]
     return assemble(

@@ -161,7 +161,7 @@ def _box_behnken_points(levels: Sequence[int], options: BoxBehnkenOptions) -> in
     """Runs of pydoe's Box–Behnken design: a 2² block on every pair of factors
     (2k(k − 1) runs), or Box and Behnken's smaller published design for 6–16, plus the
     centre points."""
-    import pydoe  # deferred: pydoe imports scipy.stats (~0.8 s of every command's start-up)
+    import pydoe  # deferred: pydoe imports scipy.stats (slow to import)
 
     k = len(levels)
     pairs = 2 * k * (k - 1)
