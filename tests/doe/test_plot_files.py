@@ -9,12 +9,12 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 
-from panto_doe import figure_files as plots
+from panto_doe import figure_files
 
 
 def _figure() -> Figure:
     """Two panels with titles, labels, a legend and a suptitle (text reaching the edges)."""
-    fig = plots.new_figure((6.8, 3.6))
+    fig = figure_files.new_figure((6.8, 3.6))
     axes = fig.subplots(1, 2, sharey=True)
     x = np.linspace(0.0, 1.0, 11)
     for k, ax in enumerate(axes):
@@ -28,18 +28,22 @@ def _figure() -> Figure:
 
 
 def test_png_is_the_one_savefig_tight_writes(tmp_path: Path) -> None:
-    written = plots.save_figure(_figure(), tmp_path / "panels")
+    written = figure_files.save_figure(_figure(), tmp_path / "panels")
     assert [p.name for p in written] == ["panels.png", "panels.svg"]
     reference = io.BytesIO()
     _figure().savefig(
-        reference, format="png", dpi=plots.DPI, bbox_inches="tight", metadata=plots.METADATA["png"]
+        reference,
+        format="png",
+        dpi=figure_files.DPI,
+        bbox_inches="tight",
+        metadata=figure_files.METADATA["png"],
     )
     assert (tmp_path / "panels.png").read_bytes() == reference.getvalue()
     assert (tmp_path / "panels.svg").read_text().lstrip().startswith("<?xml")
 
 
 def test_the_same_figure_gives_the_same_bytes_in_both_formats(tmp_path: Path) -> None:
-    first = [p.read_bytes() for p in plots.save_figure(_figure(), tmp_path / "a")]
-    second = [p.read_bytes() for p in plots.save_figure(_figure(), tmp_path / "b")]
+    first = [p.read_bytes() for p in figure_files.save_figure(_figure(), tmp_path / "a")]
+    second = [p.read_bytes() for p in figure_files.save_figure(_figure(), tmp_path / "b")]
     assert first == second  # no date stamp, fixed SVG ids
     assert b"<dc:date>" not in first[1]
