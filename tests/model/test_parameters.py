@@ -32,7 +32,7 @@ REQUIRED_HEAD_SUSPENSION = (
     "progressive_stiffness_N_per_m3",
     "quadratic_damping_Ns2_per_m2",
 )
-SEED_TABLE1 = {  # transcribed from seed Table 1
+SEED_TABLE1 = {  # transcribed from the paper's Table 1
     "head_suspension.stiffness_N_per_m": 1000.0,
     "head_suspension.end_stop_stiffness_N_per_m": 7550.0,
     "head_suspension.end_stop_distance_m": 0.0335,
@@ -52,13 +52,13 @@ def test_table1_values_and_sources():
     values = p.to_dict()
     for path, value in SEED_TABLE1.items():
         assert values[path] == value
-        assert p.source(path).startswith("seed Table 1")
+        assert p.source(path).startswith("Larsson & Drugge Table 1")
     for name in REQUIRED_HEAD_SUSPENSION:
         assert f"head_suspension.{name}" in values
     for path in VALID_PATHS:
         src = p.source(path)
         assert src.startswith(
-            ("seed", "assumed:", "calibrated:", "Trafikverket", "Norwegian", "EN ")
+            ("Larsson & Drugge", "assumed:", "calibrated:", "Trafikverket", "Norwegian", "EN ")
         ), path
     assert values["catenary.mass_variation"] == 0.0
     assert pickle.loads(pickle.dumps(p)) == p

@@ -5,7 +5,7 @@ A catenary kind is one module that declares everything about itself — its para
 cross-field checks, and how it adds itself to an Exudyn system — and one line in
 :data:`CATENARY_KINDS`:
 
-- ``lumped`` (:mod:`.lumped`): the seed's two lumped masses on springs K_c(x), Y(x).
+- ``lumped`` (:mod:`.lumped`): the paper's two lumped masses on springs K_c(x), Y(x).
 - ``fe`` (:mod:`.fe`): contact and messenger wire as tensioned Euler–Bernoulli beams,
   tension-only droppers, steady arms, supports (finite elements, EN 50318-type).
 - ``fe_modal`` (:mod:`.fe_modal`): the same line reduced to its modes up to a cut-off, with
@@ -24,6 +24,6 @@ from panto_doe.model.catenary import fe, fe_modal, lumped
 from panto_doe.model.catenary.interface import CatenaryKind, ColumnReader, ContactPoint
 
 CATENARY_KINDS: dict[str, CatenaryKind] = {k.name: k for k in (lumped.KIND, fe.KIND, fe_modal.KIND)}
-DEFAULT_KIND = "lumped"  # the seed's model, and the kind of a block without ``model:``
+DEFAULT_KIND = "lumped"  # the paper's model, and the kind of a block without ``model:``
 
 __all__ = ["CATENARY_KINDS", "DEFAULT_KIND", "CatenaryKind", "ColumnReader", "ContactPoint"]

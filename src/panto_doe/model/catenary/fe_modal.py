@@ -265,8 +265,7 @@ def _diagonal(b: Builder, values: np.ndarray) -> Any:
 def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnReader:
     """Add the reduced line under the contact points; return the reader of the columns."""
     fe.check_time_step(b, cp)
-    band = b.run.lowpass_hz if b.run.lowpass_hz is not None else KIND.default_lowpass_hz
-    line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, band))
+    line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, b.run.lowpass_hz))
     n = len(line.omega_rad_per_s)
     forces = _LineForces(b, cp, line)
     node = b.mbs.AddNode(
@@ -356,6 +355,5 @@ KIND = CatenaryKind(
     start_position_m=fe.start_position_m,
     travel_m=fe.travel_m,
     add=add,
-    default_lowpass_hz=fe.KIND.default_lowpass_hz,
     tail_after_window_m=fe.KIND.tail_after_window_m,
 )
