@@ -106,11 +106,11 @@ def test_the_kind_is_chosen_by_name():
 KEYS = ("mean_N", "std_N", "stat_max_N", "stat_min_N", "max_N", "min_N")
 
 
-def _dropper_stretch(params, run) -> tuple[dict, np.ndarray]:
-    """A run with its dropper stretch (samples × droppers, < 0 slack): the time series and it.
+def _slack_droppers(params, run) -> tuple[dict, np.ndarray]:
+    """A run and which droppers are slack at each sample (samples × droppers, bool).
 
     The full line gets a node sensor at each dropper (its coordinates give the stretch); the
-    reduced line's stretch follows from its modal record.
+    reduced line records its slack droppers at every step.
     """
     exu = load_exudyn()  # the project's (fast) module: a plain import first loads another
 
@@ -132,15 +132,16 @@ def _dropper_stretch(params, run) -> tuple[dict, np.ndarray]:
                 )
             mbs.Assemble()
         ts = run_model(model)
-        series = SensorSeries(mbs, model.sensors)
         if full:
+            series = SensorSeries(mbs, model.sensors)
             q = np.stack([series(f"dropper_{n}")[:, 1:] for n in design.dropper_nodes], axis=1)
             length = cp.encumbrance_m + q[:, :, fe.MW_W] - q[:, :, fe.CW_W]
-            return ts, length - design.dropper_unstretched_m
-        band = run.lowpass_hz
-        line = fe_modal.modal_line(cp, run.n_spans, fe_modal.cutoff_hz(cp, run.speed_m_per_s, band))
-        stretch0 = design.dropper_force_N / cp.dropper_stiffness_N_per_m
-        return ts, stretch0 + series("modes")[:, 1:] @ line.dropper_shapes.T
+            return ts, length - design.dropper_unstretched_m <= 0.0
+        (stepper,) = [k for k in model.keep_alive if isinstance(k, fe_modal._ModalStepper)]
+        slack = np.zeros((len(ts["time_s"]), len(design.dropper_nodes)), dtype=bool)
+        for row, step in enumerate(stepper.steps_at(np.asarray(ts["time_s"]))):
+            slack[row, stepper.slack_at.get(int(step), [])] = True
+        return ts, slack
     finally:
         model.reset()
 
@@ -156,7 +157,7 @@ def _reference_run(line: str, speed_kmh: float) -> tuple[dict, np.ndarray]:
             {"speed_kmh": speed_kmh, "n_spans": 10, "time_step_s": STEP_S,
              "lowpass_hz": BAND_HZ, "time_limit_s": WALL_LIMIT_S}
         )  # fmt: skip
-        ts, stretch = _dropper_stretch(params, run)
+        ts, stretch = _slack_droppers(params, run)
         offsets = {"head": 0.0}
         metrics = compute_metrics(ts, CP.span_length_m, run.eval_spans, BAND_HZ, offsets)
         _RUNS[line, speed_kmh] = metrics, stretch
@@ -190,8 +191,8 @@ def test_slack_droppers_agree_at_300kmh():
     # the EN 50318 reference at 300 km/h: droppers next to the contact go slack as the
     # pantograph lifts the contact wire past them (its contact-force statistics: above)
     full_s, modal_s = _reference_run("fe", 300.0)[1], _reference_run("fe_modal", 300.0)[1]
-    full_slack, modal_slack = (full_s <= 0).any(axis=0), (modal_s <= 0).any(axis=0)
-    most = ((full_s <= 0).sum(axis=1).max(), (modal_s <= 0).sum(axis=1).max())
+    full_slack, modal_slack = full_s.any(axis=0), modal_s.any(axis=0)
+    most = (full_s.sum(axis=1).max(), modal_s.sum(axis=1).max())
     print(f"slack droppers: full {full_slack.sum()}, reduced {modal_slack.sum()}; "
           f"most at once: full {most[0]}, reduced {most[1]}")  # fmt: skip
     assert full_slack.sum() > 0  # the case does slacken droppers

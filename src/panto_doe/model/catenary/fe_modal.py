@@ -39,13 +39,7 @@ import numpy as np
 
 from panto_doe.model.catenary import fe
 from panto_doe.model.catenary.interface import CatenaryKind, ColumnReader, ContactPoint
-from panto_doe.model.forces import (
-    NUMPY_MATH,
-    PYTHON_MATH,
-    contact_force,
-    contact_penetration_m,
-    smooth_ramp,
-)
+from panto_doe.model.forces import PYTHON_MATH, contact_force, contact_penetration_m
 
 if TYPE_CHECKING:
     from panto_doe.model.builder import Builder
@@ -185,164 +179,202 @@ def modal_line(cp: fe.FECatenary, n_spans: int, top_hz: float) -> ModalLine:
     return ModalLine(design, omega, shapes, residual)
 
 
+def step_coefficients(omega: np.ndarray, damping: np.ndarray, h: float) -> tuple[np.ndarray, ...]:
+    """Exact one-step coefficients of η̈ + c η̇ + ω² η = f, f linear over the step.
+
+    With ``u = f`` and ``u̇ = (f₁ − f₀)/h`` appended to the state (η, η̇), the step is the
+    matrix exponential of the augmented 4 × 4 system, one per mode. Returns
+    ``(P11, P12, P21, P22, A0, A1, B0, B1)`` (:mod:`.modal_steps`), arrays over the modes.
+    """
+    import scipy.linalg as sla  # deferred: as in _eigenmodes
+
+    n = len(omega)
+    a = np.zeros((n, 4, 4))
+    a[:, 0, 1] = 1.0
+    a[:, 1, 0] = -(omega**2)
+    a[:, 1, 1] = -damping
+    a[:, 1, 2] = 1.0
+    a[:, 2, 3] = 1.0
+    e = sla.expm(a * h)
+    ramp_q, ramp_v = e[:, 0, 3] / h, e[:, 1, 3] / h
+    return tuple(
+        np.ascontiguousarray(c)
+        for c in (
+            e[:, 0, 0], e[:, 0, 1], e[:, 1, 0], e[:, 1, 1],
+            e[:, 0, 2] - ramp_q, ramp_q, e[:, 1, 2] - ramp_v, ramp_v,
+        )
+    )  # fmt: skip
+
+
+#: A dropper's force [N] is handed to the modes when it has changed by more than this since
+#: it last was (and the fixed-point passes of a step stop when none has): the force the
+#: modes hold is never further than this from the law's (1e-4 N is 1 nm of stretch at
+#: 100 kN/m, 1e-6 of the static contact force).
+DROPPER_FORCE_TOLERANCE_N = 1e-4
+
+
+class _ModalStepper:
+    """The modes outside Exudyn: their state, the one-step coefficients, the droppers, the
+    contact points' free heights and compliances, and the record of every step
+    (:mod:`.modal_steps` holds the arrays' layout)."""
+
+    def __init__(self, b: Builder, cp: fe.FECatenary, line: ModalLine, n_contacts: int) -> None:
+        from panto_doe.model.catenary import modal_steps  # deferred: numba, its first compile
+
+        self.kernel, self.cp, self.line = modal_steps, cp, line
+        self.h = b.run.time_step_s
+        n, nd = len(line.omega_rad_per_s), len(line.design.dropper_nodes)
+        w2 = line.omega_rad_per_s**2
+        c = cp.rayleigh_mass_coefficient_per_s + cp.rayleigh_stiffness_coefficient_s * w2
+        self.coef = np.array(step_coefficients(line.omega_rad_per_s, c, self.h))
+        k = cp.dropper_stiffness_N_per_m
+        # the linear backend (droppers as springs): the modes alone, nothing to add
+        self.drops = np.ascontiguousarray(line.dropper_shapes * (b.backend != "linear"))
+        self.dropper = np.zeros((4, nd))
+        self.dropper[0] = line.design.dropper_force_N / k
+        self.law = np.array(
+            [
+                k,
+                cp.rayleigh_stiffness_coefficient_s * k,
+                fe.DROPPER_SMOOTHING_M,
+                DROPPER_FORCE_TOLERANCE_N,
+            ]
+        )
+        self.modal = np.zeros((3, n))
+        self.contacts_array = np.zeros((n_contacts, modal_steps.CONTACT_FIELDS))
+        self.shapes = np.zeros((2, n_contacts, n))
+        supports = [(int(k), i) for i, k in enumerate(line.design.mesh.support) if k >= 0]
+        self.support_numbers = [k for k, _ in supports]
+        self.mesh = (
+            np.ascontiguousarray(line.design.mesh.x_m, dtype=float),
+            np.ascontiguousarray(line.shapes.reshape(-1, 4, n)[:, [fe.CW_W, fe.CW_T], :]),
+            np.ascontiguousarray(line.design.q_m.reshape(-1, 4)[:, [fe.CW_W, fe.CW_T]]),
+            np.ascontiguousarray(line.residual_flexibility),
+            np.ascontiguousarray(line.shapes[[4 * i + fe.CW_W for _, i in supports]]),
+        )
+        self.record = np.zeros(len(supports) + 1)  # support CW heights, slack count
+        self.contacts: list[_Contact] = []
+        self.times: list[float] = [0.0]
+        self.rows: list[np.ndarray] = [self.record.copy()]
+        self.slack_at: dict[int, np.ndarray] = {}  # step index -> the slack droppers then
+
+    def steps_at(self, t: np.ndarray) -> np.ndarray:
+        """Index of the recorded step at each time of ``t`` (the last one up to it; the
+        sensors sample at whole steps)."""
+        times = np.array(self.times)
+        return np.maximum(np.searchsorted(times, t + 0.5 * self.h, side="right") - 1, 0)
+
+    def step(self, t: float, complete: bool) -> None:
+        """Complete the step ending at ``t − h`` (``complete``) and predict the one to ``t``."""
+        k = self.kernel
+        cs = self.contacts_array
+        for i, c in enumerate(self.contacts):
+            cs[i, k.X_NEXT] = c.x_at(t)
+            if complete:
+                cs[i, k.FORCE_NEW] = c.evaluate()
+        k.advance(
+            complete, self.modal, self.coef, self.drops, self.dropper, self.law, cs,
+            self.shapes, self.mesh, self.record,
+        )  # fmt: skip
+        if complete:
+            self.times.append(t - self.h)
+            self.rows.append(self.record.copy())
+            if self.record[-1]:
+                self.slack_at[len(self.times) - 1] = np.flatnonzero(self.dropper[2] <= 0.0)
+        k_c = self.cp.contact_stiffness_N_per_m
+        for i, c in enumerate(self.contacts):
+            c.height_m, c.series = cs[i, k.HEIGHT], 1.0 / (1.0 + k_c * cs[i, k.COMPLIANCE])
+
+
 @dataclass
-class _ContactState:
-    """One contact point's element, shapes and force (updated each step and iterate)."""
+class _Contact:
+    """One contact point as Exudyn sees it: a penalty contact with a prescribed wire height
+    (the modes' free height at the step's end) and the stiffness in series with the modes'
+    one-step compliance and the residual flexibility (``series`` = 1 / (1 + k_c g))."""
 
     point: ContactPoint
-    offset_m: float
-    element: int
-    shape: np.ndarray  # φ(x) of the modes at the contact point
-    static_height_m: float  # the design's CW height at the contact point
-    compliance: float = 1.0  # 1 / (1 + k_c g): the contact in series with g, the residual
+    speed_m_per_s: float
+    cp: fe.FECatenary
+    height_of_marker: Any = None  # () -> the pantograph's contact height now [m]
+    offset_m: float = 0.0
+    height_m: float = 0.0
+    series: float = 1.0
     force_N: float = 0.0
 
+    def x_at(self, t: float) -> float:
+        return self.point.x0_m + self.speed_m_per_s * t
 
-class _LineForces:
-    """The force function of the modal object (see the module doc) and the contacts' state."""
-
-    def __init__(self, b: Builder, cp: fe.FECatenary, line: ModalLine) -> None:
-        self.mbs, self.cp, self.line = b.mbs, cp, line
-        self.dropper_shapes = line.dropper_shapes
-        self.stretch0_m = line.design.dropper_force_N / cp.dropper_stiffness_N_per_m
-        self.slackening = b.backend != "linear"
-        self.damping = cp.rayleigh_stiffness_coefficient_s * cp.dropper_stiffness_N_per_m
-        self.contacts: list[_ContactState] = []
-        self.coords = b.exu.OutputVariableType.Coordinates
-        cw = line.shapes.reshape(-1, 4, line.shapes.shape[1])
-        self.cw_shapes = cw[:, [fe.CW_W, fe.CW_T], :]  # (nodes, 2, modes)
-        self.cw_static = line.design.q_m.reshape(-1, 4)[:, [fe.CW_W, fe.CW_T]]
-        # as sparse triplets (row, column, value), the format of the object's matrices: one
-        # zero entry (Exudyn refuses a dense Jacobian beside sparse matrices in some calls)
-        self.zero_jacobian = np.zeros((1, 3))
-
-    def place(self, state: _ContactState, x_m: float) -> None:
-        """Move a contact point to ``x_m``: its element's mode shapes and static height."""
-        x = self.line.design.mesh.x_m
-        e = state.element
-        while e < len(x) - 2 and x_m >= x[e + 1]:  # the contact only moves forward
-            e += 1
-        le = x[e + 1] - x[e]
-        N = fe.hermite((x_m - x[e]) / le, le)
-        state.element = e
-        state.shape = N @ self.cw_shapes[e : e + 2].reshape(4, -1)
-        state.static_height_m = float(N @ self.cw_static[e : e + 2].ravel())
-        g = float(N @ self.line.residual_flexibility[e] @ N)
-        state.compliance = 1.0 / (1.0 + self.cp.contact_stiffness_N_per_m * g)
-
-    def dropper_force(self, eta: np.ndarray, eta_t: np.ndarray) -> np.ndarray:
-        """Generalised force of the dropper terms the linear form lacks."""
-        k = self.cp.dropper_stiffness_N_per_m
-        force = self.damping * (self.dropper_shapes @ eta_t)
-        if self.slackening:
-            s = self.stretch0_m + self.dropper_shapes @ eta
-            force -= k * (smooth_ramp(NUMPY_MATH, s, fe.DROPPER_SMOOTHING_M) - s)
-        return self.dropper_shapes.T @ force
-
-    def jacobian(self, mbs: Any, t: float, item: Any, *args: Any) -> np.ndarray:
-        """Zero: the force function's terms stay out of the iteration matrix (module doc)."""
-        return self.zero_jacobian
-
-    def __call__(self, mbs: Any, t: float, item: Any, q: Any, q_t: Any) -> list[float]:
-        eta = np.array(q)
-        out = self.dropper_force(eta, np.array(q_t))
-        for c in self.contacts:
-            w = c.static_height_m + float(c.shape @ eta)
-            z = self.mbs.GetMarkerOutput(c.point.marker, self.coords)[0]
-            penetration = float(z - w) - c.offset_m
-            c.force_N = c.compliance * contact_force(PYTHON_MATH, penetration, self.cp)
-            out += c.force_N * c.shape
-        return out.tolist()
-
-
-def _diagonal(b: Builder, values: np.ndarray) -> Any:
-    container = b.exu.MatrixContainer()
-    triplets = [[i, i, float(v)] for i, v in enumerate(values)]
-    container.SetWithSparseMatrixCSR(len(values), len(values), triplets, useDenseMatrix=False)
-    return container
+    def evaluate(self) -> float:
+        """The contact force at the pantograph's present state (kept in ``force_N``)."""
+        penetration = float(self.height_of_marker()) - self.height_m - self.offset_m
+        self.force_N = self.series * contact_force(PYTHON_MATH, penetration, self.cp)
+        return self.force_N
 
 
 def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnReader:
     """Add the reduced line under the contact points; return the reader of the columns."""
     fe.check_time_step(b, cp)
     line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, b.run.lowpass_hz))
-    n = len(line.omega_rad_per_s)
-    forces = _LineForces(b, cp, line)
-    node = b.mbs.AddNode(
-        b.ii.NodeGenericODE2(
-            referenceCoordinates=[0.0] * n,
-            initialCoordinates=[0.0] * n,
-            initialCoordinates_t=[0.0] * n,
-            numberOfODE2Coordinates=n,
-        )
-    )
-    w2 = line.omega_rad_per_s**2
-    alpha, beta = cp.rayleigh_mass_coefficient_per_s, cp.rayleigh_stiffness_coefficient_s
-    b.mbs.AddObject(
-        b.ii.ObjectGenericODE2(
-            nodeNumbers=[node],
-            massMatrix=_diagonal(b, np.ones(n)),
-            stiffnessMatrix=_diagonal(b, w2),
-            dampingMatrix=_diagonal(b, alpha + beta * w2),
-            forceUserFunction=forces,
-            jacobianUserFunction=forces.jacobian,
-        )
-    )
-    b.keep_alive.append(forces)
-    for c in contacts:
-        _add_contact(b, cp, forces, c)
-    b.sensor_node("modes", node)
-    b.drawing["line"] = {"sparse": True, "design": line.design, "catenary": cp}
-    return _column_reader(forces, [c.name for c in contacts])
+    stepper = _ModalStepper(b, cp, line, len(contacts))
+    stepper.contacts = [_Contact(c, b.run.speed_m_per_s, cp) for c in contacts]
+    stepper.step(0.0, complete=False)  # heights and compliances at t = 0
+    for state in stepper.contacts:
+        _add_contact(b, cp, state)
+    # at t = 0 the wire holds the static contact forces at the contact points
+    forces = np.array([c.point.static_force_N for c in stepper.contacts])
+    stepper.shapes[0] = stepper.shapes[1]
+    stepper.contacts_array[:, stepper.kernel.FORCE_OLD] = forces
+    stepper.modal[2] = forces @ stepper.shapes[1]
+    stepper.step(b.run.time_step_s, complete=False)
+
+    def on_step(t: float) -> None:
+        if t > 1.5 * stepper.h:  # the first step's start is the initial state
+            stepper.step(t, complete=True)
+
+    b.prestep_actions.append(on_step)
+    b.keep_alive.append(stepper)
+    b.drawing["line"] = {"sparse": False, "design": line.design, "catenary": cp}
+    return _column_reader(stepper, [c.name for c in contacts])
 
 
-def _add_contact(b: Builder, cp: fe.FECatenary, forces: _LineForces, c: ContactPoint) -> None:
-    """The penalty contact of one contact point: its state, its load, its motion."""
-    state = _ContactState(c, 0.0, 0, np.zeros(0), 0.0)
-    forces.place(state, c.x0_m)
+def _add_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
+    """The penalty contact of one contact point (:class:`_Contact`): its load and motion."""
+    c = state.point
     state.offset_m = (
-        c.position[2]
-        - state.static_height_m
-        - contact_penetration_m(cp, c.static_force_N / state.compliance)
+        c.position[2] - state.height_m - contact_penetration_m(cp, c.static_force_N / state.series)
     )
-    forces.contacts.append(state)
+    state.force_N = c.static_force_N
+    coords, mbs = b.exu.OutputVariableType.Coordinates, b.mbs
+    state.height_of_marker = lambda: mbs.GetMarkerOutput(c.marker, coords)[0]
 
-    def on_pantograph(mbs: Any, t: float, load: Any) -> float:
-        """The force the modal object's function computed at this iterate (evaluated first)."""
-        return -state.force_N
+    def on_pantograph(mb: Any, t: float, load: Any) -> float:
+        return -state.evaluate()
 
-    load = b.mbs.AddLoad(b.ii.LoadCoordinate(markerNumber=c.marker, loadUserFunction=on_pantograph))
-    b.sensors[f"{c.name}_contact_force"] = b.mbs.AddSensor(
+    load = mbs.AddLoad(b.ii.LoadCoordinate(markerNumber=c.marker, loadUserFunction=on_pantograph))
+    b.sensors[f"{c.name}_contact_force"] = mbs.AddSensor(
         b.ii.SensorLoad(loadNumber=load, storeInternal=True, writeToFile=False)
     )
-    speed = b.run.speed_m_per_s
     if c.set_lateral is not None:
         c.set_lateral(fe.stagger_m(cp, c.x0_m))
 
-    def move(t: float) -> None:
-        x = c.x0_m + speed * t
-        forces.place(state, x)
-        if c.set_lateral is not None:
-            c.set_lateral(fe.stagger_m(cp, x))
+        def move(t: float) -> None:
+            c.set_lateral(fe.stagger_m(cp, state.x_at(t)))
 
-    b.prestep_actions.append(move)
+        b.prestep_actions.append(move)
 
 
-def _column_reader(forces: _LineForces, names: list[str]) -> ColumnReader:
-    """Contact forces, CW uplift at the supports and slack droppers from the modal record."""
-    line = forces.line
-    m = line.design.mesh
-    supports = [(int(k), i) for i, k in enumerate(m.support) if k >= 0]
+def _column_reader(stepper: _ModalStepper, names: list[str]) -> ColumnReader:
+    """Contact forces (Exudyn's sensors), CW uplift at the supports and slack droppers (the
+    modes' record of every step, at the sensors' times)."""
 
     def columns(series: Any) -> dict[str, np.ndarray]:
-        out = {"time_s": series(f"{names[0]}_contact_force")[:, 0]}
+        t = series(f"{names[0]}_contact_force")[:, 0]
+        out = {"time_s": t}
         out.update({f"contact_force_{n}_N": -series(f"{n}_contact_force")[:, 1] for n in names})
-        eta = series("modes")[:, 1:]
-        for k, i in supports:
-            w = eta @ line.shapes[4 * i + fe.CW_W]
-            out[f"uplift_at_support_{k}_m"] = w - w[0]
-        stretch = forces.stretch0_m + eta @ forces.dropper_shapes.T
-        out["slack_droppers"] = np.sum(stretch <= 0.0, axis=1).astype(float)
+        rows = np.array(stepper.rows)[stepper.steps_at(t)]
+        for j, k in enumerate(stepper.support_numbers):
+            out[f"uplift_at_support_{k}_m"] = rows[:, j]
+        out["slack_droppers"] = rows[:, -1]
         return out
 
     return columns
