@@ -41,6 +41,7 @@ import yaml
 from panto_doe.doe.cache import cache_key
 from panto_doe.io import atomic_write_text
 from panto_doe.model import RunConditions, load_parameter_set, load_table2_ranges, simulate
+from panto_doe.model.catenary import fe_modal
 from panto_doe.model.simulate import compute_metrics
 from panto_doe.model.time_steps import BANDS, STEP_FILE, band_corner_hz, band_words
 
@@ -51,7 +52,13 @@ UPLIFT_GOAL_MM = 0.5  # EN 50318 uplift: 0.5 mm, half the ranges' 1 mm resolutio
 #: samples the record unevenly and the statistics' filter misreads it: measured ~1 % off in σ
 #: at every cell). The FE line refuses 1e-3 s at 250–300 km/h: its 0.1 m elements beside the
 #: supports must be crossed in >= 2 steps (h <= 6e-4 s at 300 km/h).
-CANDIDATES_S = {"lumped": (1e-3, 5e-4, 2.5e-4), "fe": (5e-4, 2.5e-4, 1.25e-4)}
+#: The reduced FE line (``fe_modal``) is held to the FE line's element check too; its modes
+#: are advanced exactly, so its candidates stop at 2.5e-4 s (quarter steps to 6.25e-5 s).
+CANDIDATES_S = {
+    "lumped": (1e-3, 5e-4, 2.5e-4),
+    "fe": (5e-4, 2.5e-4, 1.25e-4),
+    "fe_modal": (5e-4, 2.5e-4),
+}
 CHAOTIC = {("lumped", "C-K+F-S- 300")}  # data/model_assumptions.md: chaotic bouncing
 #: Wall-time guard of a run [s]: the quarter steps run for minutes on a shared machine.
 WALL_LIMIT_S = 7200.0
@@ -73,7 +80,7 @@ def table2_corners() -> list[tuple[str, dict[str, float]]]:
 
 def cells(kind: str) -> list[tuple[str, str, dict[str, float], dict[str, Any]]]:
     """(label, parameter set, overrides, run conditions without the step) of every cell."""
-    if kind == "fe":
+    if kind in ("fe", "fe_modal"):  # the FE cells; fe_modal reads them on the reduced line
         run = {"n_spans": 10, "eval_spans": (4, 6), "time_limit_s": WALL_LIMIT_S}
         return [
             (f"{name} {v:g}", name, {}, {**run, "speed_kmh": v})
@@ -106,25 +113,26 @@ def _quantities(metrics: dict[str, Any], band: str) -> dict[str, float]:
     return {f"{k} {q}": float(metrics[k][q]) for k in keys for q in ("mean_N", "std_N")}
 
 
-def _run(task: tuple[str, dict[str, float], dict[str, Any], Path | None]) -> dict[str, Any]:
+def _run(task: tuple[str, dict[str, float], dict[str, Any], Path | None, str]) -> dict[str, Any]:
     """Both bands' quantities of one run (the record filtered at 20 Hz runs on by the tail),
     from the cache folder when it holds the run (a measurement stopped half-way resumes)."""
-    set_name, overrides, run, cache = task
-    path = (
-        None
-        if cache is None
-        else cache / f"{cache_key({'set': set_name, 'overrides': overrides, 'run': run})}.json"
-    )
+    set_name, overrides, run, cache, kind = task
+    key = {"set": set_name, "overrides": overrides, "run": run, "kind": kind}
+    path = None if cache is None else cache / f"{cache_key(key)}.json"
     if path is not None and path.exists():
         return json.loads(path.read_text(encoding="utf-8"))
-    out = _measure(set_name, overrides, run)
+    out = _measure(set_name, overrides, run, kind)
     if path is not None:
         atomic_write_text(path, json.dumps(out))
     return out
 
 
-def _measure(set_name: str, overrides: dict[str, float], run: dict[str, Any]) -> dict[str, Any]:
+def _measure(
+    set_name: str, overrides: dict[str, float], run: dict[str, Any], kind: str
+) -> dict[str, Any]:
     parameters = load_parameter_set(set_name).with_overrides(overrides)
+    if kind == "fe_modal":
+        parameters = fe_modal.on_reduced_line(parameters)
     conditions = RunConditions(**run, lowpass_hz=band_corner_hz("filtered"))
     result = simulate(parameters, conditions)
     raw = compute_metrics(
@@ -232,7 +240,9 @@ def main() -> None:
     if args.cache is not None:
         args.cache.mkdir(parents=True, exist_ok=True)
     tasks = [
-        (name, o, {**r, "time_step_s": s}, args.cache) for _, name, o, r in table for s in grid
+        (name, o, {**r, "time_step_s": s}, args.cache, args.kind)
+        for _, name, o, r in table
+        for s in grid
     ]
     with ProcessPoolExecutor(args.workers) as pool:
         runs = dict(zip(keys, pool.map(_run, tasks), strict=True))

@@ -10,7 +10,6 @@ droppers (300 km/h: droppers go slack there).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
@@ -19,15 +18,16 @@ import scipy.sparse.linalg as spla
 
 from panto_doe.model import RunConditions, load_parameter_set
 from panto_doe.model.assembly import SensorSeries, build_model
-from panto_doe.model.catenary import fe, fe_modal
+from panto_doe.model.catenary import fe, fe_modal, modal_steps
 from panto_doe.model.exudyn_loader import load_exudyn
-from panto_doe.model.simulate import compute_metrics, run_model
+from panto_doe.model.forces import NUMPY_MATH, smooth_ramp
+from panto_doe.model.simulate import compute_metrics, run_model, simulate
+from panto_doe.model.time_steps import verified_step_s
 
 PARAMS = load_parameter_set("en50318_2002_reference")
-CP = fe_modal.FEModalCatenary(**dataclasses.asdict(PARAMS.catenary))
-MODAL = dataclasses.replace(PARAMS, groups={**PARAMS.groups, "catenary": CP})
-STEP_S = 2.5e-4  # both lines at the same step (the default is changing: set explicitly)
-BAND_HZ = 20.0  # and the same band (EN 50318's 0-20 Hz)
+MODAL = fe_modal.on_reduced_line(PARAMS)
+CP = MODAL.catenary
+BAND_HZ = 20.0  # both lines in the same band (EN 50318's 0-20 Hz), each at its verified step
 WALL_LIMIT_S = 3600.0  # a run's wall-time guard: a loaded machine runs these at 1/10 speed
 
 
@@ -96,6 +96,31 @@ def test_cutoff_is_the_band_ahead_of_the_contact_with_margin():
     assert fe_modal.cutoff_hz(CP, 130.0, 20.0) == math.inf  # faster than the waves
 
 
+def test_compiled_laws_are_the_full_lines():
+    # the kernel's dropper ramp and Hermite functions are the ones the full line uses
+    w = fe.DROPPER_SMOOTHING_M
+    for x in np.linspace(-3 * w, 3 * w, 61):
+        assert modal_steps.smooth_ramp(x, w) == pytest.approx(float(smooth_ramp(NUMPY_MATH, x, w)))
+    for xi in np.linspace(0.0, 1.0, 11):
+        np.testing.assert_allclose(modal_steps.hermite(xi, 0.5), fe.hermite(xi, 0.5), atol=1e-15)
+
+
+def test_step_coefficients_are_the_exact_solution_of_an_undamped_mode():
+    # closed forms of η̈ + ω² η = f over a step h from rest: f constant F gives
+    # F (1 - cos ωh)/ω²; f rising from 0 to F gives F (1 - sin(ωh)/(ωh))/ω²; free motion
+    # is the rotation (cos, sin/ω; -ω sin, cos)
+    omega, h = np.array([3.0, 400.0]), 5e-4
+    p11, p12, p21, p22, a0, a1, b0, b1 = fe_modal.step_coefficients(omega, np.zeros(2), h)
+    wh = omega * h
+    np.testing.assert_allclose(p11, np.cos(wh), rtol=1e-12)
+    np.testing.assert_allclose(p12, np.sin(wh) / omega, rtol=1e-12)
+    np.testing.assert_allclose(p21, -omega * np.sin(wh), rtol=1e-12)
+    np.testing.assert_allclose(a0 + a1, (1 - np.cos(wh)) / omega**2, rtol=1e-9)
+    np.testing.assert_allclose(a1, (1 - np.sin(wh) / wh) / omega**2, rtol=1e-7)
+    np.testing.assert_allclose(b0 + b1, np.sin(wh) / omega, rtol=1e-9)
+    # 1e-12, 1e-9, 1e-7: expm's round-off on terms of size 1, (ωh)², (ωh)³ relative
+
+
 def test_the_kind_is_chosen_by_name():
     assert MODAL.catenary_kind == "fe_modal"
     assert PARAMS.catenary_kind == "fe"
@@ -149,14 +174,37 @@ def _slack_droppers(params, run) -> tuple[dict, np.ndarray]:
 _RUNS: dict[tuple[str, float], tuple[dict, np.ndarray]] = {}
 
 
+def _run(params, speed_kmh: float, trailing_m: tuple[float, ...] = ()) -> RunConditions:
+    """The EN 50318 reference run (10 spans, 0-20 Hz) at the line's own verified step."""
+    step = verified_step_s(params.catenary_kind, BAND_HZ)
+    return RunConditions.from_dict(
+        {"speed_kmh": speed_kmh, "n_spans": 10, "time_step_s": step, "lowpass_hz": BAND_HZ,
+         "time_limit_s": WALL_LIMIT_S, "trailing_pantographs_m": list(trailing_m)}
+    )  # fmt: skip
+
+
+def _assert_agree(full: dict, reduced: dict, label: str) -> None:
+    """Each of F_m, σ, F_m ± 3σ, actual max and min within 1 % (of F_m near zero) and the
+    same contact-loss verdict."""
+    mean = full["mean_N"]
+    for key in KEYS:
+        a, b = full[key], reduced[key]
+        print(f"{label} {key}: full {a:.3f}, reduced {b:.3f} ({100 * (b / a - 1):+.2f} %)")
+    for key in KEYS:
+        # 1 %: the issue's tolerance on each quantity, of its own value; a value within
+        # 10 % of F_m of zero (F_m - 3 sigma at 300 km/h: -4.6 N, the difference of two
+        # near-equal numbers) has no relative error to speak of: 1 % of F_m there
+        value = full[key]
+        scale = abs(value) if abs(value) > 0.1 * mean else mean
+        assert abs(reduced[key] - value) <= 0.01 * scale, (label, key)
+    assert (full["loss_share"] > 0) == (reduced["loss_share"] > 0), label  # EN 50318: none
+
+
 def _reference_run(line: str, speed_kmh: float) -> tuple[dict, np.ndarray]:
     """Metrics and dropper stretch of the EN 50318 reference on one line (run once)."""
     if (line, speed_kmh) not in _RUNS:
         params = PARAMS if line == "fe" else MODAL
-        run = RunConditions.from_dict(
-            {"speed_kmh": speed_kmh, "n_spans": 10, "time_step_s": STEP_S,
-             "lowpass_hz": BAND_HZ, "time_limit_s": WALL_LIMIT_S}
-        )  # fmt: skip
+        run = _run(params, speed_kmh)
         ts, stretch = _slack_droppers(params, run)
         offsets = {"head": 0.0}
         metrics = compute_metrics(ts, CP.span_length_m, run.eval_spans, BAND_HZ, offsets)
@@ -168,22 +216,22 @@ def _reference_run(line: str, speed_kmh: float) -> tuple[dict, np.ndarray]:
 @pytest.mark.parametrize("speed_kmh", [250.0, 300.0])
 def test_en50318_reference_agrees_with_the_full_line(speed_kmh):
     full, reduced = _reference_run("fe", speed_kmh)[0], _reference_run("fe_modal", speed_kmh)[0]
-    for key in KEYS:
-        a, b = full["total"][key], reduced["total"][key]
-        print(f"{speed_kmh} km/h {key}: full {a:.3f}, reduced {b:.3f} ({100 * (b / a - 1):+.2f} %)")
-    mean = full["total"]["mean_N"]
-    for key in KEYS:
-        # 1 %: the issue's tolerance on each quantity, of its own value; a value within
-        # 10 % of F_m of zero (F_m - 3 sigma at 300 km/h: -4.6 N, the difference of two
-        # near-equal numbers) has no relative error to speak of: 1 % of F_m there
-        value = full["total"][key]
-        scale = abs(value) if abs(value) > 0.1 * mean else mean
-        assert abs(reduced["total"][key] - value) <= 0.01 * scale, key
+    _assert_agree(full["total"], reduced["total"], f"{speed_kmh:g} km/h")
     uplift = (full["uplift_at_support_max_mm"], reduced["uplift_at_support_max_mm"])
     print(f"uplift: full {uplift[0]:.3f} mm, reduced {uplift[1]:.3f} mm")
     assert abs(uplift[1] - uplift[0]) <= 0.5  # mm: the issue's tolerance on the uplift
-    # the same contact-loss verdict (EN 50318: none)
-    assert (full["total"]["loss_share"] > 0) == (reduced["total"]["loss_share"] > 0)
+
+
+@pytest.mark.slow
+def test_double_pantograph_agrees_with_the_full_line():
+    # the EN 50318 reference at 300 km/h with a second pantograph 200 m behind the first
+    # (two pantographs of one train; the trailing one meets the line the leading one left
+    # oscillating): each contact point's statistics
+    results = [simulate(p, _run(p, 300.0, (200.0,))).metrics for p in (PARAMS, MODAL)]
+    names = [k for k in results[0] if k not in ("total",) and isinstance(results[0][k], dict)]
+    assert len(names) == 2
+    for name in names:
+        _assert_agree(results[0][name], results[1][name], f"double, {name}")
 
 
 @pytest.mark.slow

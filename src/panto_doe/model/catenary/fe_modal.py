@@ -30,6 +30,7 @@ and ``slack_droppers`` (droppers slack at each sample).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -43,6 +44,7 @@ from panto_doe.model.forces import PYTHON_MATH, contact_force, contact_penetrati
 
 if TYPE_CHECKING:
     from panto_doe.model.builder import Builder
+    from panto_doe.model.parameters import Parameters
 
 #: Cut-off of the kept modes over the band the wire carries ahead of the contact
 #: (:func:`cutoff_hz`; docs/fe_modal.md: the EN 50318 statistics against the full line as
@@ -53,6 +55,13 @@ DOPPLER_MARGIN = 1.25
 @dataclass(frozen=True)
 class FEModalCatenary(fe.FECatenary):
     """Parameter block of the reduced line: the fields of ``model: fe`` (``fe.FECatenary``)."""
+
+
+def on_reduced_line(parameters: Parameters) -> Parameters:
+    """The same parameter set with its ``model: fe`` catenary block read as ``model: fe_modal``
+    (the full line's sets checked against the reduced line)."""
+    block = FEModalCatenary(**dataclasses.asdict(parameters.catenary))
+    return dataclasses.replace(parameters, groups={**parameters.groups, "catenary": block})
 
 
 @dataclass(frozen=True)
@@ -99,14 +108,23 @@ def cutoff_hz(cp: fe.FECatenary, speed_m_per_s: float, band_hz: float) -> float:
     return DOPPLER_MARGIN * band_hz * c / (c - speed_m_per_s)
 
 
-def _eigenmodes(K: Any, M: Any, top_hz: float) -> tuple[np.ndarray, np.ndarray]:
-    """Modes of K φ = ω² M φ up to ``top_hz``: ω and the M-normalised shapes."""
+@lru_cache(maxsize=2)
+def _taut_line(cp: fe.FECatenary, n_spans: int) -> tuple[Any, ...]:
+    """Static design, free-coordinate K and M of the taut line, the free coordinates'
+    positions, and every mode (ω², M-normalised shapes): solved once per line, whatever the
+    cut-off (scipy's dense symmetric eigensolver)."""
     # deferred: scipy.linalg costs import time a run on another kind need not pay
     import scipy.linalg as sla
 
+    design = fe.static_design(cp, n_spans)
+    m = design.mesh
+    free = fe.free_coordinates(m)
+    position = np.full(m.n_coordinates, -1)
+    position[free] = np.arange(len(free))
+    K = fe.taut_stiffness(cp, m, design.matrices.K)[free][:, free]
+    M = design.matrices.M[free][:, free]
     w2, shapes = sla.eigh(K.toarray(), M.toarray())
-    keep = w2 <= (2.0 * math.pi * top_hz) ** 2
-    return np.sqrt(w2[keep]), shapes[:, keep]
+    return design, K, M, position, w2, shapes
 
 
 def _with_dropper_shapes(
@@ -118,8 +136,8 @@ def _with_dropper_shapes(
     hold only through modes far above the cut-off; its static shape adds it (the modal
     truncation augmentation of a point load). The Ritz modes are M- and K-orthogonal again.
     """
-    import scipy.linalg as sla  # deferred: as in _eigenmodes
-    import scipy.sparse.linalg as spla  # deferred: as in _eigenmodes
+    import scipy.linalg as sla  # deferred: as in _taut_line
+    import scipy.sparse.linalg as spla  # deferred: as in _taut_line
 
     loads = np.zeros((K.shape[0], len(drop_cw)))
     loads[drop_cw, np.arange(len(drop_cw))] = 1.0
@@ -140,7 +158,7 @@ def residual_flexibility(
     the wire by ``Nᵀ R N`` more than the modes do. Quasi-static: the dropped modes lie above
     the cut-off, which keeps what the contact excites :data:`DOPPLER_MARGIN` below it.
     """
-    import scipy.sparse.linalg as spla  # deferred: as in _eigenmodes
+    import scipy.sparse.linalg as spla  # deferred: as in _taut_line
 
     cw = np.column_stack([cw_w, cw_t]).ravel()  # w0, θ0, w1, θ1, ... along the line
     held = cw < 0
@@ -158,20 +176,18 @@ def residual_flexibility(
 @lru_cache(maxsize=4)
 def modal_line(cp: fe.FECatenary, n_spans: int, top_hz: float) -> ModalLine:
     """Static design, modes up to ``top_hz`` and dropper shapes of an ``n_spans`` line."""
-    design = fe.static_design(cp, n_spans)
+    design, K, M, position, w2, every_mode = _taut_line(cp, n_spans)
     m = design.mesh
-    free = fe.free_coordinates(m)
-    position = np.full(m.n_coordinates, -1)
-    position[free] = np.arange(len(free))
-    K = fe.taut_stiffness(cp, m, design.matrices.K)[free][:, free]
-    M = design.matrices.M[free][:, free]
-    omega, modes = _eigenmodes(K, M, top_hz)
     nodes = 4 * design.dropper_nodes
     omega, modes = _with_dropper_shapes(
-        K, M, modes, position[nodes + fe.CW_W], position[nodes + fe.MW_W]
+        K,
+        M,
+        every_mode[:, w2 <= (2.0 * math.pi * top_hz) ** 2],
+        position[nodes + fe.CW_W],
+        position[nodes + fe.MW_W],
     )
     shapes = np.zeros((m.n_coordinates, len(omega)))
-    shapes[free] = modes
+    shapes[position >= 0] = modes
     every = 4 * np.arange(len(m.x_m))
     residual = residual_flexibility(
         K, position[every + fe.CW_W], position[every + fe.CW_T], omega, modes
@@ -186,7 +202,7 @@ def step_coefficients(omega: np.ndarray, damping: np.ndarray, h: float) -> tuple
     matrix exponential of the augmented 4 × 4 system, one per mode. Returns
     ``(P11, P12, P21, P22, A0, A1, B0, B1)`` (:mod:`.modal_steps`), arrays over the modes.
     """
-    import scipy.linalg as sla  # deferred: as in _eigenmodes
+    import scipy.linalg as sla  # deferred: as in _taut_line
 
     n = len(omega)
     a = np.zeros((n, 4, 4))
