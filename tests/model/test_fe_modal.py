@@ -111,6 +111,7 @@ def test_step_coefficients_are_the_exact_solution_of_an_undamped_mode():
     # is the rotation (cos, sin/ω; -ω sin, cos)
     omega, h = np.array([3.0, 400.0]), 5e-4
     p11, p12, p21, p22, a0, a1, b0, b1 = fe_modal.step_coefficients(omega, np.zeros(2), h)
+    np.testing.assert_allclose(p22, p11, rtol=1e-12)  # undamped: the same cosine
     wh = omega * h
     np.testing.assert_allclose(p11, np.cos(wh), rtol=1e-12)
     np.testing.assert_allclose(p12, np.sin(wh) / omega, rtol=1e-12)
