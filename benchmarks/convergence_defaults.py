@@ -212,6 +212,9 @@ def render_markdown(table: dict[str, Any]) -> str:
         ]
         for band in BANDS:
             verified = entry[band]["time_step_s"]
+            if "argument" in entry[band]:
+                words, argument = band_words(band_corner_hz(band)), entry[band]["argument"]
+                lines.append(f"| {words} | {verified:g} **argued** | – | – | {argument} | – |")
             for row in entry[band]["candidates"]:
                 mark = " **verified**" if row["time_step_s"] == verified else ""
                 chaotic = ", ".join(
@@ -224,6 +227,18 @@ def render_markdown(table: dict[str, Any]) -> str:
                 )
         lines.append("")
     return "\n".join(lines)
+
+
+def reduced_raw_row(data: dict[str, Any]) -> dict[str, Any]:
+    """The reduced line's unfiltered row, by argument (its runs here hold the 0–20 Hz band's
+    modes, so their unfiltered reading is not the unfiltered line): unfiltered, the reduced
+    line keeps every mode, the full line's linear dynamics integrated exactly, with the full
+    line's droppers, contact and pantograph; it takes the full line's unfiltered step."""
+    return {
+        "time_step_s": data["kinds"]["fe"]["raw"]["time_step_s"],
+        "candidates": [],
+        "argument": "every mode kept unfiltered: the fe line's unfiltered step (not measured)",
+    }
 
 
 def main() -> None:
@@ -261,6 +276,8 @@ def main() -> None:
     if args.write:
         path = ROOT / "data" / STEP_FILE
         data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        if args.kind == "fe_modal":
+            verdict["raw"] = reduced_raw_row(data)
         data["kinds"][args.kind] = {"cells": len(labels), **verdict}
         path.write_text(yaml.safe_dump(data, sort_keys=False, allow_unicode=True), "utf-8")
         (ROOT / "docs" / "time_steps.md").write_text(render_markdown(data), encoding="utf-8")

@@ -97,3 +97,12 @@ kinds:
         worst_cell: en50318_2002_reference 300
         worst_quantity: total mean_N
         chaotic_cells: []
+  fe_modal:
+    cells: 0
+    filtered:
+      time_step_s: 0.0005
+      candidates: []
+    raw:
+      time_step_s: 0.0005
+      candidates: []
+      argument: provisional

@@ -89,9 +89,9 @@ def test_dropper_shapes_hold_a_dropper_tension_exactly(short_line):
 def test_cutoff_is_the_band_ahead_of_the_contact_with_margin():
     # contact wire (the slower): c = sqrt(20 000 N / 1.35 kg/m) = 121.72 m/s; at 300 km/h
     # (83.33 m/s) a 20 Hz band reaches 20 · 121.72 / 38.38 = 63.4 Hz ahead of the contact;
-    # with the 1.25 margin 79.3 Hz; at 250 km/h (69.44 m/s) 46.6 Hz, with margin 58.2 Hz
-    assert fe_modal.cutoff_hz(CP, 300 / 3.6, 20.0) == pytest.approx(79.27, abs=0.01)
-    assert fe_modal.cutoff_hz(CP, 250 / 3.6, 20.0) == pytest.approx(58.21, abs=0.01)
+    # with the 1.72 margin 109.1 Hz; at 250 km/h (69.44 m/s) 46.6 Hz, with margin 80.1 Hz
+    assert fe_modal.cutoff_hz(CP, 300 / 3.6, 20.0) == pytest.approx(109.09, abs=0.01)
+    assert fe_modal.cutoff_hz(CP, 250 / 3.6, 20.0) == pytest.approx(80.10, abs=0.01)
     assert fe_modal.cutoff_hz(CP, 300 / 3.6, 0.0) == math.inf  # raw: every mode
     assert fe_modal.cutoff_hz(CP, 130.0, 20.0) == math.inf  # faster than the waves
 

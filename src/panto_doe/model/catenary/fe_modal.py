@@ -47,9 +47,10 @@ if TYPE_CHECKING:
     from panto_doe.model.parameters import Parameters
 
 #: Cut-off of the kept modes over the band the wire carries ahead of the contact
-#: (:func:`cutoff_hz`; docs/fe_modal.md: the EN 50318 statistics against the full line as
-#: the margin rises).
-DOPPLER_MARGIN = 1.25
+#: (:func:`cutoff_hz`): the smallest of the margins tried (1.25, 1.5, 1.72, 1.93) whose EN 50318
+#: statistics at 250 km/h stay within 1 % of a run with a higher cut-off (docs/fe_modal.md:
+#: 1.25 and 1.5 move F_m − 3σ by 1.5 and 2.2 %; at 300 km/h 1.25 already holds).
+DOPPLER_MARGIN = 1.72
 
 
 @dataclass(frozen=True)
@@ -179,13 +180,13 @@ def modal_line(cp: fe.FECatenary, n_spans: int, top_hz: float) -> ModalLine:
     design, K, M, position, w2, every_mode = _taut_line(cp, n_spans)
     m = design.mesh
     nodes = 4 * design.dropper_nodes
-    omega, modes = _with_dropper_shapes(
-        K,
-        M,
-        every_mode[:, w2 <= (2.0 * math.pi * top_hz) ** 2],
-        position[nodes + fe.CW_W],
-        position[nodes + fe.MW_W],
-    )
+    kept = w2 <= (2.0 * math.pi * top_hz) ** 2
+    if kept.all():  # every mode: the basis is complete, the dropper shapes are in it
+        omega, modes = np.sqrt(w2), every_mode
+    else:
+        omega, modes = _with_dropper_shapes(
+            K, M, every_mode[:, kept], position[nodes + fe.CW_W], position[nodes + fe.MW_W]
+        )
     shapes = np.zeros((m.n_coordinates, len(omega)))
     shapes[position >= 0] = modes
     every = 4 * np.arange(len(m.x_m))

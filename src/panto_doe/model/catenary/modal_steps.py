@@ -28,6 +28,10 @@ import numpy as np
 
 #: Fixed-point passes on the dropper forces of a step, at most.
 MAX_ITERATIONS = 20
+#: Droppers stretched by less than this many ramp half-widths (0.1 mm, 10 N at 100 kN/m)
+#: after a step's first pass are iterated on; the others' stretch moves by far less than
+#: that in the passes (a dropper's one-step compliance times the force changes).
+TAUT_MARGIN = 10.0
 #: Columns of the ``contacts`` array: position at the next step's end [m], element there,
 #: force at the last completed step [N], force at the step just solved [N], the free CW
 #: height at the next step's end [m] (static design included), the compliance there [m/N]
@@ -97,27 +101,49 @@ def _place(contacts, shapes, mesh_x, cw_shapes, cw_static, residual):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _droppers(modal, drops, dropper, law, force):
-    """Each dropper's stretch (into ``dropper[2]``) and the force the linear modes lack: the
+def _dropper(j, modal, drops, dropper, law):
+    """Dropper ``j``'s stretch (into ``dropper[2]``) and the force the linear modes lack: the
     slack part of its spring taken back, the Rayleigh stiffness damping given back."""
     k, damping, w = law[0], law[1], law[2]
+    q, v, row = modal[0], modal[1], drops[j]
+    s, sd = 0.0, 0.0
+    for i in range(q.size):
+        s += row[i] * q[i]
+        sd += row[i] * v[i]
+    s += dropper[0, j]
+    dropper[2, j] = s
+    return damping * sd - k * (smooth_ramp(s, w) - s)
+
+
+@numba.njit(cache=True, fastmath=True)
+def _hand_over(rows, modal, coef, drops, dropper, law, f1, g):
+    """Hand the modes the force change of each dropper in ``rows`` that has changed by more
+    than the tolerance since it last was (a smaller change waits until it grows past it);
+    the number handed over."""
     q, v = modal[0], modal[1]
-    for j in range(drops.shape[0]):
-        row = drops[j]
-        s, sd = 0.0, 0.0
+    g[:] = 0.0
+    changed = 0
+    for j in rows:
+        force = _dropper(j, modal, drops, dropper, law)
+        delta = force - dropper[1, j]
+        if abs(delta) > law[3]:
+            _axpy(delta, drops[j], g)
+            dropper[1, j] = force
+            changed += 1
+    if changed:
         for i in range(q.size):
-            s += row[i] * q[i]
-            sd += row[i] * v[i]
-        s += dropper[0, j]
-        dropper[2, j] = s
-        force[j] = damping * sd - k * (smooth_ramp(s, w) - s)
+            f1[i] += g[i]
+            q[i] += coef[5, i] * g[i]
+            v[i] += coef[7, i] * g[i]
+    return changed
 
 
 @numba.njit(cache=True)
 def _complete(modal, coef, drops, dropper, law, contacts, shapes):
     """Advance the modes over the step just solved (its end forces ``contacts[:, FORCE_NEW]``
-    at ``shapes[1]``); the dropper forces at its end by fixed-point iteration (a dropper's
-    one-step compliance times its stiffness is ≪ 1)."""
+    at ``shapes[1]``), then the dropper forces at its end: every dropper once, then by
+    fixed-point iteration those near slack (within :data:`TAUT_MARGIN` ramp half-widths;
+    a dropper's one-step compliance times its stiffness is ≪ 1, so it converges)."""
     q, v, f0 = modal[0], modal[1], modal[2]
     f1 = f0.copy()
     for c in range(contacts.shape[0]):
@@ -127,26 +153,12 @@ def _complete(modal, coef, drops, dropper, law, contacts, shapes):
         qi, vi = q[i], v[i]
         q[i] = coef[0, i] * qi + coef[1, i] * vi + coef[4, i] * f0[i] + coef[5, i] * f1[i]
         v[i] = coef[2, i] * qi + coef[3, i] * vi + coef[6, i] * f0[i] + coef[7, i] * f1[i]
-    d_new = np.empty(drops.shape[0])
     g = np.empty(q.size)
-    for iteration in range(MAX_ITERATIONS):
-        _droppers(modal, drops, dropper, law, d_new)
-        g[:] = 0.0
-        changed = 0
-        for j in range(drops.shape[0]):
-            delta = d_new[j] - dropper[1, j]
-            if abs(delta) > law[3]:  # a smaller change waits until it grows past this
-                _axpy(delta, drops[j], g)
-                dropper[1, j] = d_new[j]
-                changed += 1
-        if changed == 0:
+    _hand_over(np.arange(drops.shape[0]), modal, coef, drops, dropper, law, f1, g)
+    near = np.flatnonzero(dropper[2] < TAUT_MARGIN * law[2])
+    for _ in range(MAX_ITERATIONS):
+        if near.size == 0 or _hand_over(near, modal, coef, drops, dropper, law, f1, g) == 0:
             break
-        for i in range(q.size):
-            f1[i] += g[i]
-            q[i] += coef[5, i] * g[i]
-            v[i] += coef[7, i] * g[i]
-        if iteration == 0 and dropper[2].min() > 10.0 * law[2]:
-            break  # all taut by > 0.1 mm: the damping term's correction cannot slacken one
     f0[:] = f1
     shapes[0] = shapes[1]
     contacts[:, FORCE_OLD] = contacts[:, FORCE_NEW]
