@@ -52,12 +52,12 @@ UPLIFT_GOAL_MM = 0.5  # EN 50318 uplift: 0.5 mm, half the ranges' 1 mm resolutio
 #: samples the record unevenly and the statistics' filter misreads it: measured ~1 % off in σ
 #: at every cell). The FE line refuses 1e-3 s at 250–300 km/h: its 0.1 m elements beside the
 #: supports must be crossed in >= 2 steps (h <= 6e-4 s at 300 km/h).
-#: The reduced FE line (``fe_modal``) is held to the FE line's element check too; its modes
-#: are advanced exactly, so its candidates stop at 2.5e-4 s (quarter steps to 6.25e-5 s).
+#: The reduced line (``fe_modal``) has no element check (its modes are interpolated within
+#: an element): its candidates are the lumped line's.
 CANDIDATES_S = {
     "lumped": (1e-3, 5e-4, 2.5e-4),
     "fe": (5e-4, 2.5e-4, 1.25e-4),
-    "fe_modal": (5e-4, 2.5e-4),
+    "fe_modal": (1e-3, 5e-4, 2.5e-4),
 }
 CHAOTIC = {("lumped", "C-K+F-S- 300")}  # data/model_assumptions.md: chaotic bouncing
 #: Wall-time guard of a run [s]: the quarter steps run for minutes on a shared machine.

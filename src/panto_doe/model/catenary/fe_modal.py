@@ -329,8 +329,11 @@ class _Contact:
 
 
 def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnReader:
-    """Add the reduced line under the contact points; return the reader of the columns."""
-    fe.check_time_step(b, cp)
+    """Add the reduced line under the contact points; return the reader of the columns.
+
+    No element check on the step (the full line's): the modes are interpolated within an
+    element by its Hermite functions, so a contact point may cross elements in one step.
+    """
     line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, b.run.lowpass_hz))
     stepper = _ModalStepper(b, cp, line, len(contacts))
     stepper.contacts = [_Contact(c, b.run.speed_m_per_s, cp) for c in contacts]

@@ -78,7 +78,14 @@ def _axpy(alpha: float, x: np.ndarray, y: np.ndarray) -> None:
 
 
 @numba.njit(cache=True, fastmath=True)
-def _place(contacts, shapes, mesh_x, cw_shapes, cw_static, residual):
+def _place(
+    contacts: np.ndarray,
+    shapes: np.ndarray,
+    mesh_x: np.ndarray,
+    cw_shapes: np.ndarray,
+    cw_static: np.ndarray,
+    residual: np.ndarray,
+) -> None:
     """Each contact point at its next position: element, mode shapes φ(x), static height and
     residual flexibility Nᵀ R N there (the element's Hermite weights N)."""
     for c in range(contacts.shape[0]):
@@ -101,7 +108,9 @@ def _place(contacts, shapes, mesh_x, cw_shapes, cw_static, residual):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _dropper(j, modal, drops, dropper, law):
+def _dropper(
+    j: int, modal: np.ndarray, drops: np.ndarray, dropper: np.ndarray, law: np.ndarray
+) -> float:
     """Dropper ``j``'s stretch (into ``dropper[2]``) and the force the linear modes lack: the
     slack part of its spring taken back, the Rayleigh stiffness damping given back."""
     k, damping, w = law[0], law[1], law[2]
@@ -116,7 +125,16 @@ def _dropper(j, modal, drops, dropper, law):
 
 
 @numba.njit(cache=True, fastmath=True)
-def _hand_over(rows, modal, coef, drops, dropper, law, f1, g):
+def _hand_over(
+    rows: np.ndarray,
+    modal: np.ndarray,
+    coef: np.ndarray,
+    drops: np.ndarray,
+    dropper: np.ndarray,
+    law: np.ndarray,
+    f1: np.ndarray,
+    g: np.ndarray,
+) -> int:
     """Hand the modes the force change of each dropper in ``rows`` that has changed by more
     than the tolerance since it last was (a smaller change waits until it grows past it);
     the number handed over."""
@@ -139,7 +157,15 @@ def _hand_over(rows, modal, coef, drops, dropper, law, f1, g):
 
 
 @numba.njit(cache=True)
-def _complete(modal, coef, drops, dropper, law, contacts, shapes):
+def _complete(
+    modal: np.ndarray,
+    coef: np.ndarray,
+    drops: np.ndarray,
+    dropper: np.ndarray,
+    law: np.ndarray,
+    contacts: np.ndarray,
+    shapes: np.ndarray,
+) -> None:
     """Advance the modes over the step just solved (its end forces ``contacts[:, FORCE_NEW]``
     at ``shapes[1]``), then the dropper forces at its end: every dropper once, then by
     fixed-point iteration those near slack (within :data:`TAUT_MARGIN` ramp half-widths;
@@ -165,7 +191,18 @@ def _complete(modal, coef, drops, dropper, law, contacts, shapes):
 
 
 @numba.njit(cache=True)
-def advance(complete, modal, coef, drops, dropper, law, contacts, shapes, mesh, record):
+def advance(
+    complete: bool,
+    modal: np.ndarray,
+    coef: np.ndarray,
+    drops: np.ndarray,
+    dropper: np.ndarray,
+    law: np.ndarray,
+    contacts: np.ndarray,
+    shapes: np.ndarray,
+    mesh: tuple[np.ndarray, ...],
+    record: np.ndarray,
+) -> None:
     """One solver step of the modes.
 
     ``complete``: the modes are advanced over the step Exudyn has just solved and its end
@@ -192,7 +229,7 @@ def advance(complete, modal, coef, drops, dropper, law, contacts, shapes, mesh, 
 
 
 @numba.njit(cache=True, fastmath=True)
-def _predict(modal, coef, contacts, shapes):
+def _predict(modal: np.ndarray, coef: np.ndarray, contacts: np.ndarray, shapes: np.ndarray) -> None:
     """Add the modes' free height and one-step compliance at the contact points (their
     static height and residual flexibility already placed): the step ahead with the
     droppers' force held and the contact forces falling to zero at its end."""
