@@ -3,7 +3,8 @@ description: 'The default solver step of a run is the coarsest candidate step wh
   line: the WBL88 at Table 1 and the 16 corners of Table 2 at 220 and 300 km/h, F_m
   and σ of each strip and of their total; FE line: the EN 50318 reference at 250 and
   300 km/h with its 16 quantities, the uplift within 0.5 mm, and the WBL88 on it at
-  220 and 300 km/h). A deviation''s share of its goal ≤ 1 means converged. The chaotic
+  220 and 300 km/h; the reduced FE line fe_modal on the same cells, its unfiltered row
+  argued, not measured). A deviation''s share of its goal ≤ 1 means converged. The chaotic
   cell (C−K+F−S− at 300 km/h on the lumped line, data/model_assumptions.md) is shown
   but does not decide the step. Bands: the contact force filtered 0–20 Hz (the default),
   and unfiltered (lowpass_hz 0; Larsson & Drugge''s σ).'
@@ -98,11 +99,26 @@ kinds:
         worst_quantity: total mean_N
         chaotic_cells: []
   fe_modal:
-    cells: 0
+    cells: 4
     filtered:
-      time_step_s: 0.0005
-      candidates: []
+      time_step_s: 0.001
+      candidates:
+      - time_step_s: 0.001
+        worst_share_of_goal: 0.657
+        worst_cell: larsson_drugge_table1_fe 220
+        worst_quantity: front std_N
+        chaotic_cells: []
+      - time_step_s: 0.0005
+        worst_share_of_goal: 0.343
+        worst_cell: larsson_drugge_table1_fe 220
+        worst_quantity: front std_N
+        chaotic_cells: []
+      - time_step_s: 0.00025
+        worst_share_of_goal: 0.176
+        worst_cell: larsson_drugge_table1_fe 220
+        worst_quantity: front std_N
+        chaotic_cells: []
     raw:
       time_step_s: 0.0005
       candidates: []
-      argument: provisional
+      argument: 'every mode kept unfiltered: the fe line''s unfiltered step (not measured)'
