@@ -1,11 +1,11 @@
 """The reduced (modal) FE line against the full FE line it reduces (docs/fe_modal.md).
 
 Fast: the modal basis itself — orthonormal modes, the static flexibility of the full line at
-the contact (modes plus residual) and at the droppers (the dropper shapes), the cut-off rule.
-Slow: whole runs of both lines at the same step and band (set here, not the defaults):
-every mode kept reproduces the full line; the EN 50318 reference at 250 and 300 km/h with the
-cut-off the kind chooses agrees in its 16 quantities, its contact-loss verdict and its slack
-droppers (300 km/h: droppers go slack there).
+the contact (modes plus residual) and at the droppers (the dropper shapes), the cut-off rule,
+the exact step coefficients, the kernel's laws equal to the full line's.
+Slow: whole runs of both lines in the same band, each at its verified step: the EN 50318
+reference at 250 and 300 km/h agrees in its 16 quantities and its contact-loss verdict, the
+slack droppers at 300 km/h (droppers go slack there), the double pantograph.
 """
 
 from __future__ import annotations

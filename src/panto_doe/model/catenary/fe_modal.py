@@ -2,28 +2,20 @@
 
 The same line, inputs and static design as :mod:`.fe` (the block's fields are those of
 ``model: fe``), held in the modes of its linear form: wires, steady arms, messenger supports
-and every dropper as a linear spring, anchors pinned. The modes (mass-normalised, M φ = 1)
-are computed once per line with scipy (dense symmetric eigensolver) and every mode up to
-:data:`MODE_CUTOFF_HZ` is kept; the coordinates η are the modal amplitudes of the motion
-about the static design, so the design is the equilibrium at η = 0.
+and every dropper as a linear spring, anchors pinned. The modes (mass-normalised) are computed
+once per line with scipy (dense symmetric eigensolver); every mode up to :func:`cutoff_hz` is
+kept, with each dropper's static shape added (Rayleigh–Ritz); the coordinates η are the modal
+amplitudes of the motion about the static design, so the design is the equilibrium at η = 0.
 
-Exudyn: one ``NodeGenericODE2`` with the modal coordinates and one ``ObjectGenericODE2`` with
-the diagonal M = I, K = diag(ω²), D = diag(α + β ω²). What the linear form lacks is added by
-one vectorised force function of η (:class:`_LineForces`), each Newton iterate:
-
-- dropper slackening: each dropper's stretch s = s₀ + (φ_MW − φ_CW)·η at its node; a slack
-  dropper's linear spring force is taken back, k (r(s) − s) with the smoothed ramp r of the
-  full line, projected through the dropper's two mode-shape rows;
-- the Rayleigh damping of the full line, whose stiffness part excludes the droppers (its
-  droppers are undamped connectors): β k (φ_MW − φ_CW)ᵀ ṡ is given back to every dropper;
-- the moving contact: the CW height under each contact point is the static design's plus
-  φ(x)·η, φ(x) the mode shapes interpolated by the element's Hermite functions (updated
-  each step); the penalty force (:func:`panto_doe.model.forces.contact_force`) acts on the
-  pantograph's marker and, through φ(x), on the modes.
-
-The Jacobian handed to Exudyn is that of the linear form (the force function's own terms are
-left out of the iteration matrix, as the full line's contact loads are; Newton converges on
-them because the mass term dominates it). Validity and its limits: docs/fe_modal.md.
+The modes stay outside Exudyn (:class:`_ModalStepper`, kernel :mod:`.modal_steps`): each is
+advanced exactly over a solver step for a generalised force linear over the step
+(:func:`step_coefficients`), once per step from PreStep. What the linear modes lack is a
+force at the step's end: the slack part of each dropper's spring (the full line's smoothed
+tension-only law) and the Rayleigh stiffness damping the full line does not give its
+droppers. Exudyn sees one penalty contact per contact point
+(:func:`panto_doe.model.forces.contact_force`) against the modes' free CW height at the step's
+end, the penalty stiffness in series with the modes' one-step compliance there plus the
+residual flexibility the kept modes miss. Validity and its limits: docs/fe_modal.md.
 Columns: those of the full line (``contact_force_{name}_N``, ``uplift_at_support_{k}_m``)
 and ``slack_droppers`` (droppers slack at each sample).
 """
