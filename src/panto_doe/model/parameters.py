@@ -226,6 +226,14 @@ class Parameters:
             classes.update(dict.fromkeys(overrides, OVERRIDDEN))
         return dataclasses.replace(self, groups=groups, sources=sources, source_classes=classes)
 
+    def with_catenary_kind(self, kind: str) -> Parameters:
+        """The same set with its catenary block read as another kind with the same fields
+        (e.g. a ``model: fe`` line as ``model: fe_modal``, its reduction, to check one
+        against the other)."""
+        block = CATENARY_KINDS[kind].parameters(**dataclasses.asdict(self.catenary))
+        _check_kind_rules(block, kind, file=None)
+        return dataclasses.replace(self, groups={**self.groups, CATENARY_GROUP: block})
+
 
 def _check_kind_rules(block: Any, kind: str, *, file: str | None) -> None:
     """Cross-field rules of a catenary kind (InputError naming the first problem)."""
