@@ -61,3 +61,23 @@ def test_borrowing_cycle_and_missing_group_are_input_errors(tmp_path):
     c = _write(tmp_path, "c", {"frame": {"from": "en50318_2002_reference"}})
     with pytest.raises(InputError, match="has no group 'frame'"):
         load_parameter_set(c)
+
+
+def test_a_borrowed_line_read_as_its_reduction_keeps_every_value():
+    """``catenary: {from: NAME, model: fe_modal}``: the same line's values, another kind."""
+    reduced = load_parameter_set("larsson_drugge_table1_fe_modal")
+    full = load_parameter_set("larsson_drugge_table1_fe")
+    assert (full.catenary_kind, reduced.catenary_kind) == ("fe", "fe_modal")
+    assert reduced.to_dict() == full.to_dict()
+    assert reduced.source("catenary.span_length_m") == full.source("catenary.span_length_m")
+
+
+def test_a_borrowed_line_read_as_a_kind_of_other_fields_is_refused(tmp_path):
+    line = {"from": "en50318_2002_reference"}
+    block = {"catenary": {**line, "model": "lumped"}, "lumped_pantograph": line}
+    path = _write(tmp_path, "odd", block)
+    with pytest.raises(InputError, match=r"catenary\.model.*other fields than a lumped line"):
+        load_parameter_set(path)
+    extra = _write(tmp_path, "extra", {"frame": {"from": "larsson_drugge_table1", "model": "fe"}})
+    with pytest.raises(InputError, match="a borrowed group holds only 'from: NAME'"):
+        load_parameter_set(extra)

@@ -404,12 +404,14 @@ def _borrowed(block: dict[str, Any], file: str, seen: tuple[str, ...]) -> dict[s
             continue
         name = entries[FROM_KEY]
         field_name = f"{group}.{FROM_KEY}"
-        if set(entries) != {FROM_KEY} or not isinstance(name, str):
+        keys = {FROM_KEY, KIND_KEY} if group == CATENARY_GROUP else {FROM_KEY}
+        if not set(entries) <= keys or not isinstance(name, str):
             raise InputError(
-                "a borrowed group holds only 'from: NAME'",
+                "a borrowed group holds only 'from: NAME'"
+                + (" and the catenary's 'model: KIND'" if group == CATENARY_GROUP else ""),
                 file=file,
                 field=field_name,
-                allowed="from: <parameter-set name>",
+                allowed=", ".join(f"{k}: ..." for k in sorted(keys)),
             )
         if name in seen:
             raise InputError(
@@ -432,6 +434,23 @@ def _borrowed(block: dict[str, Any], file: str, seen: tuple[str, ...]) -> dict[s
     return out
 
 
+def _as_kind(other: Parameters, kind: str, file: str) -> Parameters:
+    """A borrowed catenary read as ``kind`` (e.g. a ``model: fe`` line as its reduction)."""
+    if other.catenary_kind == kind:
+        return other
+    try:
+        return other.with_catenary_kind(kind)
+    except TypeError as exc:
+        raise InputError(
+            f"the catenary of {other.name!r} ({other.catenary_kind}) has other fields than "
+            f"a {kind} line",
+            file=file,
+            field=f"{CATENARY_GROUP}.{KIND_KEY}",
+            value=kind,
+            allowed=f"{other.catenary_kind} or a kind with the same fields",
+        ) from exc
+
+
 def _load(name_or_path: str | Path, seen: tuple[str, ...]) -> Parameters:
     path = _resolve(name_or_path)
     file = str(path)
@@ -441,9 +460,12 @@ def _load(name_or_path: str | Path, seen: tuple[str, ...]) -> Parameters:
     block = doc["parameters"]
     borrowed = _borrowed(block, file, (*seen, path.stem))
     kinds_block = dict(block)
-    if CATENARY_GROUP in borrowed:
-        kinds_block[CATENARY_GROUP] = {KIND_KEY: borrowed[CATENARY_GROUP].catenary_kind}
+    if CATENARY_GROUP in borrowed:  # its own kind, or ``model:`` beside ``from:``
+        own = borrowed[CATENARY_GROUP].catenary_kind
+        kinds_block[CATENARY_GROUP] = {KIND_KEY: block[CATENARY_GROUP].get(KIND_KEY, own)}
     pantograph, catenary = _kinds(kinds_block, file)
+    if CATENARY_GROUP in borrowed:
+        borrowed[CATENARY_GROUP] = _as_kind(borrowed[CATENARY_GROUP], catenary, file)
     types = _group_types(pantograph, catenary)
     specs = _field_specs(types)
     groups: dict[str, Any] = {}
