@@ -473,6 +473,7 @@ def _simulate(args: argparse.Namespace) -> int:
         f"F_m {total['mean_N']:.1f} N, σ {total['std_N']:.1f} N ({band['band']}, step "
         f"{band['time_step_s']:g} s)",
     )
+    _say(quiet, result.cost_words)
     _say(quiet, f"{written} written to {out_dir}{hint}")
     return EXIT_OK
 
@@ -664,6 +665,8 @@ def _en50318(args: argparse.Namespace) -> int:
         print(f"panto-doe: the run failed: {error}", file=sys.stderr)
         return EXIT_RUNS_FAILED
     outside = result.rows[~result.rows["inside"]]
+    for speed, cost in result.run_costs.items():
+        _say(bool(args.quiet), f"{speed:g} km/h: {cost}")
     _say(bool(args.quiet), result.summary())
     for row in outside.itertuples():
         print(

@@ -143,7 +143,7 @@ def test_overrides_and_borrowed_groups_in_the_counts(tmp_path):
 def test_printout_counts_each_class():
     counts = load_parameter_set(REFERENCE).source_class_counts()
     rows = pd.DataFrame({"inside": [True, False]})
-    line = Validation(rows, Path("out"), counts).summary()
+    line = Validation(rows, Path("out"), counts, {}).summary()
     assert line.startswith("1 of 2 inside; inputs by source class: standard 0, literature 0, ")
     for name, n in counts.items():
         assert f"{name} {n}" in line

@@ -74,12 +74,30 @@ class SimulationResult:
         Build + solve wall time.
     run : RunConditions
         The conditions as run: the step resolved (:meth:`RunConditions.resolved`).
+    cpu_time_s : float
+        Build + solve CPU time of this process (a catenary's one-off set-up included).
     """
 
     columns: dict[str, np.ndarray]
     metrics: dict[str, Any]
     wall_time_s: float
     run: RunConditions
+    cpu_time_s: float
+
+    @property
+    def simulated_s(self) -> float:
+        """The simulated time span of the run [s]."""
+        time_s = self.columns["time_s"]
+        return float(time_s[-1] - time_s[0])
+
+    @property
+    def cost_words(self) -> str:
+        """``"9.8 s simulated in 2.1 CPU-s (0.21 CPU-s per simulated s)"``."""
+        per = self.cpu_time_s / self.simulated_s
+        return (
+            f"{self.simulated_s:.3g} s simulated in {self.cpu_time_s:.3g} CPU-s "
+            f"({per:.2g} CPU-s per simulated s)"
+        )
 
     @property
     def band(self) -> dict[str, Any]:
@@ -292,7 +310,8 @@ def simulate(parameters: Parameters, run: RunConditions) -> SimulationResult:
     SimulationError
         When the solver fails, the time limit is hit or the solution is not finite.
     """
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     model = build_model(parameters, run)
     ts, metrics = solve_and_evaluate(model)
-    return SimulationResult(ts, metrics, time.perf_counter() - start, model.run)
+    wall = time.perf_counter() - start
+    return SimulationResult(ts, metrics, wall, model.run, time.process_time() - cpu)

@@ -38,12 +38,13 @@ SOURCES_FILE = "sources.csv"
 
 @dataclass(frozen=True)
 class Validation:
-    """Rows of ``en50318.csv``, the inputs' source-class counts and where the files went;
-    ``passed`` when all rows are inside."""
+    """Rows of ``en50318.csv``, the inputs' source-class counts, where the files went and
+    each run's cost; ``passed`` when all rows are inside."""
 
     rows: pd.DataFrame
     out_dir: Path
     source_counts: dict[str, int]
+    run_costs: dict[float, str]  # speed [km/h] -> SimulationResult.cost_words
 
     @property
     def passed(self) -> bool:
@@ -117,7 +118,7 @@ def validate_reference(
     ranges = load_ranges()
     parameters = load_parameter_set(parameter_set).with_overrides(dict(overrides or {}))
     folder = output_folder(out)
-    rows, figures = [], []
+    rows, figures, costs = [], [], {}
     span = parameters.catenary.span_length_m
     for speed in ranges["speeds_kmh"]:
         run = RunConditions.from_dict(
@@ -128,6 +129,7 @@ def validate_reference(
             }
         )
         result = simulate(parameters, run)
+        costs[float(speed)] = result.cost_words
         stem = f"{int(speed)}kmh"
         atomic_write_text(folder / f"timeseries_{stem}.csv", result.timeseries.to_csv(index=False))
         document = json.dumps(result.metrics_document(), indent=2)
@@ -176,4 +178,4 @@ def validate_reference(
         overrides or {},
         f"Inputs by source class: {counts_text(counts)}.",
     )
-    return Validation(table, folder, counts)
+    return Validation(table, folder, counts, costs)
