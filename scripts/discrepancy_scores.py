@@ -90,32 +90,35 @@ KEY = ("kind", "group", "label", "seed")
 FE_HIDDEN = ((), ("head_friction",), ("stiffness",))
 
 
-def line_scenarios(n_seeds: int) -> list[tuple[str, str, Scenario]]:
+def line_scenarios(n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenario]]:
     """Line tests: every line-library effect and line sensor effect × seeds, white-noise
-    controls and pairs."""
+    controls and pairs (every seed shifted by ``offset``)."""
     out = []
     names = [*(eff.name for eff in effects_for("line_test")), *LINE_SENSOR_EFFECTS]
     for i, name in enumerate(names):
         for s in range(n_seeds):
-            out.append(("single", name, Scenario("line_test", (name,), seed=3000 + 100 * i + s)))
+            out.append(
+                ("single", name, Scenario("line_test", (name,), seed=offset + 3000 + 100 * i + s))
+            )
     for s in range(n_seeds):
-        out.append(("control", "white", Scenario("line_test", seed=3900 + s)))
+        out.append(("control", "white", Scenario("line_test", seed=offset + 3900 + s)))
     for s in range(n_seeds):
         a, b = LINE_PAIRS[s % len(LINE_PAIRS)]
-        out.append(("pair", f"{a}+{b}", Scenario("line_test", (a, b), seed=3800 + s)))
+        out.append(("pair", f"{a}+{b}", Scenario("line_test", (a, b), seed=offset + 3800 + s)))
     for i, hidden in enumerate(FE_HIDDEN):
         for s in range(n_seeds):
-            sc = Scenario("line_test", hidden, seed=4000 + 100 * i + s, fe_line=True)
+            sc = Scenario("line_test", hidden, seed=offset + 4000 + 100 * i + s, fe_line=True)
             out.append(("fe_control", f"fe_{'+'.join(hidden) or 'none'}", sc))
     return out
 
 
-def scenarios(kind: str, n_seeds: int) -> list[tuple[str, str, Scenario]]:
-    """(group, label, scenario) for one kind; seeds are fixed so the table is reproducible."""
+def scenarios(kind: str, n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenario]]:
+    """(group, label, scenario) for one kind; seeds are fixed so the table is reproducible,
+    shifted by ``offset`` (``--seed-offset``: records never seen before)."""
     if kind == "line_test":
-        return line_scenarios(n_seeds)
+        return line_scenarios(n_seeds, offset)
     out = []
-    base_seed = 1000 if kind == "free_decay" else 2000
+    base_seed = offset + (1000 if kind == "free_decay" else 2000)
     for i, eff in enumerate(effects_for(kind)):
         for s in range(n_seeds):
             out.append(
@@ -246,7 +249,7 @@ def summarise(rows: pd.DataFrame) -> pd.DataFrame:
     )
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--kinds", nargs="+", default=["free_decay", "force_displacement"])
@@ -278,7 +281,10 @@ def main() -> None:
     parser.add_argument(
         "--groups", nargs="+", default=["single", "control", "pair", "out_of_library"]
     )
-    args = parser.parse_args()
+    parser.add_argument(
+        "--seed-offset", type=int, default=0, help="shift every seed (fresh records)"
+    )
+    args = parser.parse_args(argv)
     if args.merge:
         merged = pd.concat([pd.read_csv(p) for p in args.merge])
         merged = merged.drop_duplicates(list(KEY), keep="last")
@@ -289,7 +295,7 @@ def main() -> None:
         cases = [
             c
             for kind in args.kinds
-            for c in scenarios(kind, args.seeds)
+            for c in scenarios(kind, args.seeds, args.seed_offset)
             if c[0] in args.groups and (args.labels is None or c[1] in args.labels)
         ]
         # seed-major order, so a run stopped early has covered every label evenly

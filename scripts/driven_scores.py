@@ -167,7 +167,8 @@ def _cases(args: argparse.Namespace) -> list[tuple[str, int, str, float]]:
     """Cases seed-major (every cell's first seed, then the second, ...; controls as many
     seeds as they have, two a round at the defaults), so a run stopped early covers every
     cell evenly. A cell's seeds are 5000 + 100 × its place in :data:`EFFECTS` + s, whichever
-    cells ``--effects`` selects (the same records as in the full table)."""
+    cells ``--effects`` selects (the same records as in the full table), plus
+    ``--seed-offset`` (fresh records)."""
     effects = [e for e in args.effects.split(",") if e]
     unknown = sorted(set(effects) - set(EFFECTS))
     if unknown:
@@ -176,9 +177,12 @@ def _cases(args: argparse.Namespace) -> list[tuple[str, int, str, float]]:
     cases = []
     for s in range(max(args.seeds, -(-args.controls // per_round))):
         if s < args.seeds:
-            cases += [(e, 5000 + 100 * EFFECTS.index(e) + s, args.method, args.fs) for e in effects]
+            seeds = [args.seed_offset + 5000 + 100 * EFFECTS.index(e) + s for e in effects]
+            cases += [
+                (e, seed, args.method, args.fs) for e, seed in zip(effects, seeds, strict=True)
+            ]
         controls = range(per_round * s, min(per_round * (s + 1), args.controls))
-        cases += [("control", 6000 + c, args.method, args.fs) for c in controls]
+        cases += [("control", args.seed_offset + 6000 + c, args.method, args.fs) for c in controls]
     return cases
 
 
@@ -190,6 +194,7 @@ def main(argv=None) -> int:
     ap.add_argument("--fs", type=float, default=FS_HZ, help="sampling rate of the records [Hz]")
     ap.add_argument("--effects", default=",".join(EFFECTS))
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--seed-offset", type=int, default=0, help="shift every seed (fresh records)")
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument(
         "--resume", action="store_true", help="keep the rows of --out, run only the cases missing"

@@ -71,8 +71,9 @@ def _case(cell: str, rng: np.random.Generator):
     return rig, sensor, truth
 
 
-def generate(out: Path, n_seeds: int) -> None:
-    """Write every cell's records (CSV + experiment YAML) and ``manifest.csv``."""
+def generate(out: Path, n_seeds: int, offset: int = 0) -> None:
+    """Write every cell's records (CSV + experiment YAML) and ``manifest.csv``; ``offset``
+    shifts the seeds of the random draws (fresh records), not the records' names."""
     from panto_doe.discrepancy.rig_generator import experiment_blocks, record
 
     out.mkdir(parents=True, exist_ok=True)
@@ -80,7 +81,7 @@ def generate(out: Path, n_seeds: int) -> None:
     for group, cells in GROUPS.items():
         for cell in cells:
             for seed in range(n_seeds):
-                rng = np.random.default_rng([17, seed, len(rows)])
+                rng = np.random.default_rng([17, seed + offset, len(rows)])
                 rig, sensor, truth = _case(cell, rng)
                 t, y = record(rig, sensor, rng)
                 stem = f"{cell}_{seed:02d}"
@@ -192,21 +193,22 @@ def totals(csv: Path) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="step", required=True)
     g = sub.add_parser("generate")
     g.add_argument("--out", type=Path, required=True)
     g.add_argument("--seeds", type=int, default=10)
+    g.add_argument("--seed-offset", type=int, default=0, help="shift the draws (fresh records)")
     a = sub.add_parser("analyse")
     a.add_argument("folder", type=Path)
     a.add_argument("--csv", type=Path, required=True)
     a.add_argument("--workers", type=int, default=1)
     t = sub.add_parser("table")
     t.add_argument("csvs", type=Path, nargs="+", help="before.csv after.csv (or one)")
-    args = parser.parse_args()
+    args = parser.parse_args(argv)
     if args.step == "generate":
-        generate(args.out, args.seeds)
+        generate(args.out, args.seeds, args.seed_offset)
     elif args.step == "analyse":
         analyse(args.folder, args.csv, args.workers)
     else:
