@@ -31,6 +31,7 @@ explains it.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import tempfile
 import time
@@ -41,11 +42,13 @@ import numpy as np
 import pandas as pd
 import yaml
 
+from panto_doe.discrepancy.effect_types import Effect
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import load_experiment
 from panto_doe.discrepancy.line_problem import outcome_structure
 from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
+    BASE,
     FE_LINE,
     LINE_SENSOR_EFFECTS,
     LUMPED_LINE,
@@ -112,6 +115,14 @@ def line_scenarios(n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenar
     return out
 
 
+def rig_can_hide(eff: Effect) -> bool:
+    """Whether the Exudyn rig that generates the records carries the effect: its parameters
+    are fields of the rig's suspension (an effect with its own force term, like
+    ``stribeck_friction``, reaches the fast rig the search fits only)."""
+    fields = {f.name for f in dataclasses.fields(BASE)}
+    return all(p.name in fields for p in eff.params)
+
+
 def scenarios(kind: str, n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenario]]:
     """(group, label, scenario) for one kind; seeds are fixed so the table is reproducible,
     shifted by ``offset`` (``--seed-offset``: records never seen before)."""
@@ -120,6 +131,8 @@ def scenarios(kind: str, n_seeds: int, offset: int = 0) -> list[tuple[str, str, 
     out = []
     base_seed = offset + (1000 if kind == "free_decay" else 2000)
     for i, eff in enumerate(effects_for(kind)):
+        if not rig_can_hide(eff):
+            continue
         for s in range(n_seeds):
             out.append(
                 ("single", eff.name, Scenario(kind, (eff.name,), seed=base_seed + 100 * i + s))
@@ -284,13 +297,17 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument(
         "--seed-offset", type=int, default=0, help="shift every seed (fresh records)"
     )
+    parser.add_argument(
+        "--resume", action="store_true", help="keep the rows of --csv, run only the cases missing"
+    )
     args = parser.parse_args(argv)
     if args.merge:
         merged = pd.concat([pd.read_csv(p) for p in args.merge])
         merged = merged.drop_duplicates(list(KEY), keep="last")
         print_table(merged)
         return
-    rows = []
+    kept = args.resume and args.csv is not None and args.csv.exists()
+    rows = pd.read_csv(args.csv).to_dict("records") if kept else []
     with tempfile.TemporaryDirectory() as tmp, ProcessPoolExecutor(args.jobs) as pool:
         cases = [
             c
@@ -307,6 +324,7 @@ def main(argv: list[str] | None = None) -> None:
                 ordered.append((index[c[:2]], c))
         cases = [c for _, c in sorted(ordered, key=lambda item: item[0])]
         done = {tuple(r) for p in args.done for r in pd.read_csv(p)[list(KEY)].to_numpy()}
+        done |= {tuple(r[k] for k in KEY) for r in rows}
         cases = [c for c in cases if (c[2].kind, c[0], c[1], c[2].seed) not in done]
         futures = [pool.submit(score_case, g, label, sc, Path(tmp)) for g, label, sc in cases]
         for future in as_completed(futures):  # as each finishes, not in submission order

@@ -25,8 +25,10 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import fcntl
 import importlib
 import io
+import os
 import subprocess
 import sys
 import tempfile
@@ -128,11 +130,21 @@ def _python(script: str, *args: str) -> list[str]:
     return [sys.executable, str(ROOT / "scripts" / script), *args]
 
 
-def run_table(name: str, fresh: bool, seeds: int | None, controls: int | None, jobs: int) -> str:
-    """Run one table's cases on this checkout; return the command line that did it."""
+def command_line(name: str, fresh: bool, seeds: int | None, controls: int | None) -> str:
+    """The ``run`` command that makes one table's CSV."""
+    words = ["python scripts/score_tables.py run --tables", name]
+    words += ["--fresh"] * fresh + [f"--seeds {seeds}"] * (seeds is not None)
+    return " ".join(words + [f"--controls {controls}"] * (controls is not None))
+
+
+def run_table(
+    name: str, fresh: bool, seeds: int | None, controls: int | None, jobs: int, resume: bool
+) -> None:
+    """Run one table's cases on this checkout (``resume``: keep the rows its CSV has)."""
     table, out = TABLES[name], csv_path(name, fresh)
     offset = ["--seed-offset", str(FRESH_SEED_OFFSET)] if fresh else []
-    options = _options(table, seeds, controls)
+    resumable = resume and out.exists() and table.script != "sensor_scores.py"
+    options = _options(table, seeds, controls) + ["--resume"] * resumable
     if table.script == "sensor_scores.py":
         with tempfile.TemporaryDirectory() as records:
             subprocess.run(_python(table.script, "generate", "--out", records, *options,
@@ -149,9 +161,6 @@ def run_table(name: str, fresh: bool, seeds: int | None, controls: int | None, j
             _python(table.script, *options, *offset, flags[0], str(out), flags[1], str(jobs)),
             check=True,
         )
-    words = ["python scripts/score_tables.py run --tables", name]
-    words += ["--fresh"] * fresh + [f"--seeds {seeds}"] * (seeds is not None)
-    return " ".join(words + [f"--controls {controls}"] * (controls is not None))
 
 
 def _script(name: str):
@@ -168,12 +177,21 @@ def _rendered(table: Table, csvs: list[Path]) -> str:
     text = io.StringIO()
     with contextlib.redirect_stdout(text):
         _script(table.script).main(argv)
-    return text.getvalue().strip().replace(str(ROOT) + "/", "")
+    return text.getvalue().strip("\n").rstrip().replace(str(ROOT) + "/", "")
 
 
-def score(table: Table, csv: Path) -> dict[str, tuple[int, int]]:
-    """(passed, cases) per group of one CSV (each script's own pass column)."""
-    rows = pd.read_csv(csv, keep_default_na=False)
+#: columns naming one case in each script's CSVs (a later file's row replaces an earlier)
+CASE_KEYS = {
+    "discrepancy_scores.py": ["kind", "group", "label", "seed"],
+    "driven_scores.py": ["hidden", "seed"],
+    "sensor_scores.py": ["stem"],
+}
+
+
+def score(table: Table, csvs: list[Path]) -> dict[str, tuple[int, int]]:
+    """(passed, cases) per group of the rows of ``csvs`` (each script's own pass rule)."""
+    rows = pd.concat([pd.read_csv(p, keep_default_na=False) for p in csvs])
+    rows = rows.drop_duplicates(CASE_KEYS[table.script], keep="last")
     if table.script == "driven_scores.py":
         group = rows["hidden"].where(rows["hidden"] == "control", "single")
         ok = rows["correct"].astype(int) == 1
@@ -184,10 +202,10 @@ def score(table: Table, csv: Path) -> dict[str, tuple[int, int]]:
     return {g: (int(ok[group == g].sum()), int((group == g).sum())) for g in dict.fromkeys(group)}
 
 
-def _beside(table: Table, current: Path, fresh: Path) -> str:
+def _beside(table: Table, old_csvs: list[Path], fresh: Path) -> str:
     """The fresh seeds' score beside the table seeds' score, per group."""
-    old, new = score(table, current), score(table, fresh)
-    lines = ["# group: table seeds | fresh seeds (passed/cases)"]
+    old, new = score(table, old_csvs), score(table, [fresh])
+    lines = ["# passed/cases by group: table seeds | fresh seeds"]
     for group in dict.fromkeys([*old, *new]):
         a, b = old.get(group, (0, 0)), new.get(group, (0, 0))
         lines.append(f"#   {group}: {a[0]}/{a[1]} | {b[0]}/{b[1]}")
@@ -204,19 +222,29 @@ def render() -> str:
     for name, table in TABLES.items():
         parts.append(f"\n## {name}\n# records: {table.generator}")
         current, fresh = csv_path(name, False), csv_path(name, True)
-        if current.name in commands:
-            parts += [f"#   {commands[current.name]}", _rendered(table, [current])]
+        if current.name in commands and current.exists():
+            table_csvs = [current]
+            parts += [f"#   {commands[current.name]}", _rendered(table, table_csvs)]
         else:
-            recorded = [SCORES / f for f in table.recorded]
-            parts.append("# NOT RERUN by the current code: the rows recorded in "
-                         + ", ".join(p.name for p in recorded))  # fmt: skip
-            parts.append(_rendered(table, recorded))
-            current = recorded[-1] if len(recorded) == 1 else None
-        if fresh.name in commands:
+            table_csvs = [SCORES / f for f in table.recorded]
+            rerun, files = command_line(name, False, None, None), [p.name for p in table_csvs]
+            parts.append(f"# NOT RERUN ({rerun}): the rows recorded in {', '.join(files)}")
+            parts.append(_rendered(table, table_csvs))
+        if fresh.name in commands and fresh.exists():
             parts += [f"# fresh seeds:\n#   {commands[fresh.name]}", _rendered(table, [fresh])]
-            if current is not None:
-                parts.append(_beside(table, current, fresh))
+            parts.append(_beside(table, table_csvs, fresh))
     return "\n".join(parts) + "\n"
+
+
+def record(csv_name: str, command: str) -> None:
+    """Note the command that makes ``csv_name`` in the manifest (locked: runs may overlap)."""
+    folder = os.open(SCORES, os.O_RDONLY)  # the folder is the lock: no file left behind
+    try:
+        fcntl.flock(folder, fcntl.LOCK_EX)
+        commands = yaml.safe_load(MANIFEST.read_text()) if MANIFEST.exists() else {}
+        atomic_write_text(MANIFEST, yaml.safe_dump({**commands, csv_name: command}, sort_keys=True))
+    finally:
+        os.close(folder)
 
 
 def main() -> None:
@@ -228,16 +256,19 @@ def main() -> None:
     r.add_argument("--seeds", type=int, default=None, help="seeds a cell (default: the table's)")
     r.add_argument("--controls", type=int, default=None, help="controls (driven tables)")
     r.add_argument("--jobs", type=int, default=1)
+    r.add_argument("--resume", action="store_true", help="keep the rows a CSV has (rigs, driven)")
     sub.add_parser("render")
     args = parser.parse_args()
     if args.step == "render":
         atomic_write_text(TABLE_FILE, render())
         return
     for name in args.tables:
-        command = run_table(name, args.fresh, args.seeds, args.controls, args.jobs)
-        commands = yaml.safe_load(MANIFEST.read_text()) if MANIFEST.exists() else {}
-        commands[csv_path(name, args.fresh).name] = command
-        atomic_write_text(MANIFEST, yaml.safe_dump(commands, sort_keys=True))
+        # recorded first: a run stopped early leaves its rows with the command that made them
+        record(
+            csv_path(name, args.fresh).name,
+            command_line(name, args.fresh, args.seeds, args.controls),
+        )
+        run_table(name, args.fresh, args.seeds, args.controls, args.jobs, args.resume)
     atomic_write_text(TABLE_FILE, render())
 
 

@@ -391,7 +391,12 @@ def test_score_table_cells_keep_their_seeds_when_selected() -> None:
     refused with the allowed names."""
     scores = _script("driven_scores")
     args = scores.argparse.Namespace(
-        effects="preload,end_stop", seeds=2, controls=1, method="output_error", fs=500.0
+        effects="preload,end_stop",
+        seeds=2,
+        controls=1,
+        method="output_error",
+        fs=500.0,
+        seed_offset=0,
     )
     assert [c[:2] for c in scores._cases(args)] == [
         ("preload", 5300),

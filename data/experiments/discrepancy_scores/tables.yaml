@@ -1,0 +1,7 @@
+current_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
+fresh_driven_output_error_500Hz.csv: python scripts/score_tables.py run --tables driven_output_error_500Hz
+  --fresh --seeds 1 --controls 2
+fresh_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
+  --fresh --seeds 2
+fresh_rig_free_decay.csv: python scripts/score_tables.py run --tables rig_free_decay
+  --fresh --seeds 1
