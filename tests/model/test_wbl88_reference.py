@@ -20,7 +20,7 @@ import wbl88_reference as ref
 
 from panto_doe.model import RunConditions, load_parameter_set
 from panto_doe.model.assembly import build_model
-from panto_doe.model.geometry import frame_geometry
+from panto_doe.model.pantograph.wbl88_geometry import frame_geometry
 from panto_doe.model.run import DEFAULT_OUTPUT_PERIOD_S
 from panto_doe.model.simulate import run_model
 from panto_doe.model.time_steps import verified_step_s

@@ -1,9 +1,10 @@
 """Independent model of the full WBL88 pantograph under a prescribed contact-wire motion.
 
-Written for the tests of ``panto_doe`` separately from ``src/panto_doe/model/pantograph.py``
-and ``model/geometry.py`` (the Exudyn builder and its frame geometry): it imports nothing of
-``panto_doe`` and reads only the parameter set's values (any object with the ``frame``,
-``head``, ``head_suspension`` and ``catenary`` attributes of a ``Parameters``). The
+Written for the tests of ``panto_doe`` separately from ``model/pantograph/wbl88.py`` and
+``model/pantograph/wbl88_geometry.py`` (the Exudyn builder and its frame geometry): it
+imports nothing of ``panto_doe`` and reads only the parameter set's values (any object with
+the ``frame``, ``head``, ``head_suspension`` and ``catenary`` attributes of a
+``Parameters``). The
 equations are derived here, in reduced coordinates, and integrated with scipy's DOP853
 (the Exudyn model integrates index-3 constrained equations with generalized-α).
 
