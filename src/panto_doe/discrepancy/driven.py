@@ -78,6 +78,7 @@ import numpy as np
 import pandas as pd
 import yaml
 from scipy.ndimage import gaussian_filter1d
+from scipy.signal import oaconvolve
 
 from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
@@ -482,6 +483,37 @@ def filter_width_samples(x: np.ndarray, dt: float) -> float:
     return float(max(np.sqrt(2 * np.log(2)) / (2 * np.pi * f99 * dt), MIN_WIDTH_SAMPLES))
 
 
+def inverse_dynamics_width(u: np.ndarray, x: np.ndarray, dt: float) -> tuple[float, float]:
+    """Width σ (samples) of L for ``method: inverse_dynamics`` and its half-gain frequency
+    [Hz]: the gain is one half at the wider of the force's and the motion's 99 % bandwidths
+    (:func:`bandwidth_Hz`), σ dt = 0.187/f.
+
+    Inverse dynamics compares forces, so L must pass the band the force carries: on a
+    positioning axis the position's power lies in its slow travel (1.2 Hz on the tests'
+    axis) while friction reversals and the controller put the force's up to ten times
+    higher (14.5 Hz); a filter at the position's band made the sign term of friction look
+    like viscous damping and mass (the base refit took it: viscous damping × 2) and left
+    some 35 effective samples in 22 500. Identification practice filters the position
+    zero-phase well above the dynamics' band before differentiating and filters the force
+    and the regressors alike (parallel filtering); L is that low-pass, differentiated
+    exactly (its derivative kernels are the limit of central differences of the filtered
+    position)."""
+    f = max(bandwidth_Hz(u, dt), bandwidth_Hz(x, dt), 1e-12)
+    width = max(np.sqrt(2 * np.log(2)) / (2 * np.pi * f * dt), MIN_WIDTH_SAMPLES)
+    return float(width), float(np.sqrt(2 * np.log(2)) / (2 * np.pi * width * dt))
+
+
+def noise_level(s: np.ndarray, dt: float) -> tuple[float, str]:
+    """White-noise level of a channel and how it was estimated: from the spectrum above the
+    channel's band (:func:`noise_std_above_band`, which no in-band — e.g. velocity-
+    correlated — systematic content reaches), else from fourth differences
+    (:func:`fitting.noise_std`) when too little spectrum lies above the band."""
+    above = noise_std_above_band(s, dt)
+    if above is not None and above > 0.0:
+        return above, "periodogram above the channel's 99 % bandwidth"
+    return noise_std(s), "fourth differences (too little spectrum above the band)"
+
+
 def gaussian(signal: np.ndarray, width: float, dt: float, order: int = 0) -> np.ndarray:
     """L s (order 0) or the exact derivative of the filtered signal, d^k/dt^k (L s) =
     L(s^(k)): the sampled Gaussian's derivative convolved with s (``scipy.ndimage``,
@@ -520,7 +552,9 @@ class InverseDynamics:
     law (m L(ẍ) + f(x, v̂)).
     """
 
-    def __init__(self, t, u, x, dt, width: float | None = None):
+    def __init__(
+        self, t, u, x, dt, width: float | None = None, sigma_x: float | None = None
+    ) -> None:
         self.dt = dt
         self.width = filter_width_samples(x, dt) if width is None else width
         e = edge_samples(self.width)
@@ -529,12 +563,23 @@ class InverseDynamics:
         self.u, self.x = u, x
         self.Lu = gaussian(u, self.width, dt)
         self.Lx, self.Lv, self.La = (gaussian(x, self.width, dt, k) for k in (0, 1, 2))
-        self.sigma_x = noise_std(x)
+        self.sigma_x = noise_std(x) if sigma_x is None else sigma_x
         narrow = max(VELOCITY_WIDTH_SHARE * self.width, MIN_WIDTH_SAMPLES)
         self.v_hat = gaussian(x, narrow, dt, 1)
         self.v_stick = 3.0 * self.sigma_x * gaussian_gain(narrow, 1, dt)
         self.stuck = np.abs(self.v_hat) < self.v_stick
         self.smoothing = 1e-3 * max(float(np.ptp(x)), 1e-12)
+        radius = int(TRUNCATE * self.width + 0.5)  # scipy.ndimage's kernel radius
+        impulse = np.zeros(2 * radius + 1)
+        impulse[radius] = 1.0
+        self._kernel = gaussian_filter1d(impulse, self.width, truncate=TRUNCATE, mode="constant")
+        self._valid = slice(e - radius, len(t) - e - radius)
+
+    def filtered_kept(self, s: np.ndarray) -> np.ndarray:
+        """(L s) on the kept samples: L's kernel applied by overlap-add FFT convolution
+        where it lies inside the record — the same values as :func:`gaussian` there (no
+        edge mode enters), at a cost independent of the width."""
+        return oaconvolve(s, self._kernel, mode="valid")[self._valid]
 
     @property
     def y(self) -> np.ndarray:
@@ -561,13 +606,15 @@ class InverseDynamics:
             )
         f = values["friction_N"]
         if f != 0.0:
-            rest = values["mass_kg"] * self.La + smooth_force(
-                values, self.x, self.v_hat, self.smoothing
-            )
-            raw += np.where(self.stuck, np.clip(self.u - rest, -f, f), f * np.sign(self.v_hat))
+            stuck = self.stuck
+            law = smooth_force(values, self.x[stuck], self.v_hat[stuck], self.smoothing)
+            rest = values["mass_kg"] * self.La[stuck] + law
+            raw += f * np.sign(self.v_hat)
+            raw[stuck] = np.clip(self.u[stuck] - rest, -f, f)
+        linear = linear[self.keep]
         if nonlinear or f != 0.0:
-            linear = linear + gaussian(raw, self.width, self.dt)
-        return linear[self.keep]
+            linear = linear + self.filtered_kept(raw)
+        return linear
 
     def residual_sigma(self, values: dict[str, float], sigma_u: float) -> float:
         """Noise of L u − model: white noise of u through L, of x through the model's
@@ -842,6 +889,8 @@ class DrivenSetup:
     v_reg: float
     v_stick: float
     notes: list[str]
+    #: the record's filtered derivatives and regressors (:class:`InverseDynamics`)
+    inverse: InverseDynamics | None = None
 
 
 def _record_arrays(table: pd.DataFrame):
@@ -900,12 +949,84 @@ def input_interpolation(exp: DrivenExperiment, u: np.ndarray, dt: float) -> tupl
     )
 
 
+def _inverse_dynamics_problem(
+    exp: DrivenExperiment, inv: InverseDynamics, base: dict, sigma_u: float, force_range: float
+) -> Problem:
+    """The inverse-dynamics problem: L u against the model's force, with the exact
+    least-squares step of the parameters linear in the law (:func:`linear_step`)."""
+    t = exp.runs[0].table["time_s"].to_numpy()
+    problem = Problem(
+        kind=KIND,
+        base=base,
+        t=inv.t,
+        y=inv.y,
+        channel=np.zeros(inv.t.size, int),
+        predict=inv.predict,
+        bias_fraction=exp.sensor.bias_fraction,
+        drift_fraction=exp.sensor.drift_fraction,
+        sigma=np.array([max(inv.residual_sigma(base, sigma_u), 1e-12 * force_range)]),
+        record_range=np.array([float(np.ptp(exp.runs[0].table["force_N"].to_numpy()))]),
+        record_time=np.array([(float(np.mean(t)), float(np.ptp(t)))]),
+        noise_above_band=True,
+    )
+    regressors = inv.regressors()
+    problem.linear_step = lambda values, names, mask: linear_step(
+        problem, regressors, values, names, mask
+    )
+    return problem
+
+
+def linear_step(
+    problem: Problem,
+    regressors: dict[str, np.ndarray],
+    values: dict[str, float],
+    names: list[str],
+    mask: np.ndarray,
+) -> dict[str, float]:
+    """``values`` with the fitted names that enter the law linearly (mass, K, C, P, k3, c2,
+    and F through sign(v̂)) replaced by their least-squares estimate given the others, the
+    sensor's bias and drift solved with them (``Problem.linear_step``).
+
+    Inverse dynamics is linear in these parameters (the measurement chain is linear too, so
+    its current state is applied to each regressor): one step reaches their optimum from any
+    start — a friction fit cannot stay at F = 0 because a finite-difference step there does
+    not see the sign term. Not exact only on the samples where the mechanism may stick
+    (friction set-valued, :class:`InverseDynamics`), which the descent that follows refines.
+    """
+    free = [n for n in names if n in regressors]
+    if not free:
+        return values
+    _own, chain = measurement.split({**problem.base, **values})
+    fixed = {**values, **{n: 0.0 for n in free}}
+    target = (problem.y - problem.output(fixed))[mask]
+    cols = [
+        measurement.apply_chain(chain, problem.t, regressors[n], problem.channel)[mask]
+        for n in free
+    ]
+    tau = (problem.t - problem.record_time[0][0]) / max(float(problem.record_time[0][1]), 1e-12)
+    sensor = [np.ones(tau.size)] if problem.bias_fraction > 0 else []
+    sensor += [tau] if problem.drift_fraction > 0 else []
+    cols += [c[mask] for c in sensor]
+    coef = np.linalg.lstsq(np.column_stack(cols), target, rcond=None)[0]
+    return {**values, **dict(zip(free, coef[: len(free)].tolist(), strict=True))}
+
+
 def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     """Fitting problem of a driven record by the experiment's method."""
     t, u, x, dt = _record_arrays(exp.runs[0].table)
-    inv = InverseDynamics(t, u, x, dt)
-    scales = _scales(u, x, inv.Lv, inv.La)
     notes = []
+    if exp.method == "inverse_dynamics":
+        width, cutoff = inverse_dynamics_width(u, x, dt)
+        (sigma_u, how_u), (sigma_x, how_x) = noise_level(u, dt), noise_level(x, dt)
+        inv = InverseDynamics(t, u, x, dt, width=width, sigma_x=sigma_x)
+        notes.append(
+            f"differentiator: zero-phase Gaussian low-pass, gain 1/2 at {cutoff:.3g} Hz (the "
+            "wider of the force's and the motion's 99 % bandwidths), differentiated exactly; "
+            f"white-noise levels: force {sigma_u:.3g} ({how_u}), position {sigma_x:.3g} ({how_x})"
+        )
+    else:
+        inv = InverseDynamics(t, u, x, dt)
+    scales = _scales(u, x, inv.Lv, inv.La)
     spp = samples_per_period(x, dt)
     if exp.method == "inverse_dynamics" and spp < MIN_SAMPLES_PER_PERIOD:
         notes.append(
@@ -914,7 +1035,7 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
             "little of the motion's band and the non-linear terms are evaluated on a rough "
             "velocity — method: output_error avoids differentiating"
         )
-    if spp < MIN_SAMPLES_PER_PERIOD:
+    if exp.method == "output_error" and spp < MIN_SAMPLES_PER_PERIOD:
         notes.append(
             "the white-noise level is estimated from fourth differences, which at "
             f"{spp:.1f} samples per period also see the signal: it is an upper bound, and the "
@@ -932,22 +1053,10 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
         v_reg=V_REG_SHARE * scales["velocity"],
         v_stick=inv.v_stick,
         notes=notes,
+        inverse=inv,
     )
     if exp.method == "inverse_dynamics":
-        problem = Problem(
-            kind=KIND,
-            base=base,
-            t=inv.t,
-            y=inv.y,
-            channel=np.zeros(inv.t.size, int),
-            predict=inv.predict,
-            bias_fraction=exp.sensor.bias_fraction,
-            drift_fraction=exp.sensor.drift_fraction,
-            sigma=np.array([max(inv.residual_sigma(base, noise_std(u)), 1e-12 * scales["force"])]),
-            record_range=np.array([float(np.ptp(u))]),
-            record_time=np.array([(float(np.mean(t)), float(np.ptp(t)))]),
-        )
-        return problem, setup
+        return _inverse_dynamics_problem(exp, inv, base, sigma_u, scales["force"]), setup
     setup.substeps = _substeps(exp, scales, dt)
     tau = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     span = (scales["x_min"], scales["x_max"])
@@ -1049,12 +1158,10 @@ def initial_state_specs(base: dict[str, float], scales) -> tuple[ParamSpec, ...]
 
 
 # --------------------------------------------------------------------------- seeds
-def _linear_estimate(exp: DrivenExperiment, names: list[str], problem_values: dict) -> dict:
+def _linear_estimate(inv: InverseDynamics, names: list[str], problem_values: dict) -> dict:
     """Equation-error least squares of the parameters linear in the law (mass, K, C, P, k3,
-    c2, F with the sign of ẋ) from the filtered record (:class:`InverseDynamics`): the
-    classic start of an output-error fit. Other names (S, K_B) keep their values."""
-    t, u, x, dt = _record_arrays(exp.runs[0].table)
-    inv = InverseDynamics(t, u, x, dt)
+    c2, F with the sign of ẋ) from the filtered record ``inv``: the classic start of an
+    output-error fit. Other names (S, K_B) keep their values."""
     regressors = inv.regressors()
     free = [n for n in names if n in regressors]
     if not free:
@@ -1065,14 +1172,14 @@ def _linear_estimate(exp: DrivenExperiment, names: list[str], problem_values: di
     return dict(zip(free, coef.tolist(), strict=True))
 
 
-def driven_seeds(exp: DrivenExperiment, problem: Problem, scales, refit):
+def driven_seeds(inv: InverseDynamics, problem: Problem, scales, refit):
     """Start values per effect: the equation-error estimate of the effect's (and refits')
     linear parameters, the base values, and fixed starts across the range."""
     refit_names = [p.name for p in refit]
     seeds: dict[str, list[dict[str, float]]] = {}
     for eff in driven_effects(scales):
         own = list(eff.names)
-        lin = _linear_estimate(exp, own + refit_names, problem.base)
+        lin = _linear_estimate(inv, own + refit_names, problem.base)
         starts = [lin] if lin else []
         if eff.name == "end_stop":
             for s in np.linspace(scales["x_min"], scales["x_max"], 8)[1:-1]:
@@ -1093,10 +1200,10 @@ def driven_seeds(exp: DrivenExperiment, problem: Problem, scales, refit):
     return lambda eff: seeds.get(eff.name, [])
 
 
-def null_start(exp: DrivenExperiment, problem: Problem, refit) -> dict[str, float]:
+def null_start(inv: InverseDynamics, problem: Problem, refit) -> dict[str, float]:
     """Start of the base-model fit: declared values or their equation-error estimate."""
     names = [p.name for p in refit if p.name in SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS]
-    lin = _linear_estimate(exp, names, problem.base)
+    lin = _linear_estimate(inv, names, problem.base)
     declared = {p.name: problem.base[p.name] for p in refit}
     if not lin:
         return declared
@@ -1226,8 +1333,8 @@ def driven_case(exp: DrivenExperiment):
             + sensor_specs(exp, setup.scales)
             + initial_state_specs(problem.base, setup.scales)
         )
-    problem.base.update(null_start(exp, problem, refit))
-    seeds = driven_seeds(exp, problem, setup.scales, refit)
+    problem.base.update(null_start(setup.inverse, problem, refit))
+    seeds = driven_seeds(setup.inverse, problem, setup.scales, refit)
     fingerprint = {
         "method": setup.method,
         "filter_width_samples": setup.window,

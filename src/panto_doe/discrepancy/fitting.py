@@ -57,6 +57,13 @@ class Problem:
     ``sensed_mass_kg`` (None: no such sensor) is the mass a force record's sensor carries,
     and ``acceleration(values)`` the model's acceleration of it at every sample: the inputs
     of the ``sensor_inertia`` effect (:mod:`.measurement`; line tests).
+    ``noise_above_band`` is True when ``sigma`` was estimated from the spectrum above the
+    record's band, which no in-band systematic residual reaches (driven inverse dynamics):
+    a systematic part above the resolution of that estimate is then a misfit, not coloured
+    noise (:func:`panto_doe.discrepancy.search._structured_gap`). ``linear_step(values,
+    names, mask)`` (None: none) returns ``values`` with the fitted ``names`` that enter the
+    prediction linearly solved by least squares on ``mask`` given the others; :func:`fit`
+    applies it to every start, so such parameters reach their optimum from any start.
     """
 
     kind: str
@@ -76,6 +83,10 @@ class Problem:
     input_noise: Callable[[dict[str, float]], tuple[np.ndarray, np.ndarray]] | None = None
     sensed_mass_kg: float | None = None
     acceleration: Callable[[dict[str, float]], np.ndarray] | None = None
+    noise_above_band: bool = False
+    linear_step: (
+        Callable[[dict[str, float], list[str], np.ndarray], dict[str, float]] | None
+    ) = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -278,6 +289,8 @@ def fit(
         )
 
     inner_lo, inner_hi = lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo)
+    if problem.linear_step is not None:  # the parameters linear in the model, solved exactly
+        starts = [problem.linear_step(dict(st), names, mask) for st in starts]
     u_starts = [
         np.clip(np.array([st[n] for n in names]) / scale, inner_lo, inner_hi) for st in starts
     ]

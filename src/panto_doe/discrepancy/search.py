@@ -481,6 +481,12 @@ def _structured_gap(problem: Problem, null: FitResult) -> str:
     first = problem.channel == problem.channel[0]
     if before <= floor:
         return ""
+    if problem.noise_above_band:  # no in-band residual entered the noise estimate
+        return (
+            f"not nothing_missing: the base model's residual has a systematic part of "
+            f"{before / noise:.1f} × the white-noise level estimated above the record's band "
+            f"(resolution {floor / noise:.2f} ×), which no noise within the band explains"
+        )
     why = structure_at_dominant_frequency(problem.t[first], null.residual[first], problem.y[first])
     if not why:
         return ""
