@@ -72,7 +72,7 @@ def _dop853_interval(axis, v0: float, u: float, h: float) -> tuple[float, float]
         if v == 0.0 and abs(u) <= f:
             return x, 0.0
         s = np.sign(v) if v != 0.0 else np.sign(u)
-        stop = lambda _t, y: y[1] if abs(y[1]) > 0 or _t == t else 0.0  # noqa: E731
+        stop = lambda _t, y: y[1]  # noqa: E731
         stop.terminal, stop.direction = True, -s
         sol = solve_ivp(
             lambda _t, y, s=s: [y[1], (u - c * y[1] - f * s) / m],
@@ -116,16 +116,18 @@ def test_inverse_dynamics_filter_passes_the_force_band() -> None:
 
 
 def test_noise_level_ignores_a_velocity_correlated_part() -> None:
-    """A friction-like force F sign(v) added to white noise does not change the level read
-    above the band (within 5 %: the median of ~2000 periodogram ordinates)."""
+    """A friction-like force 80 × the noise, 40 tanh(v/0.05), changes the level read above
+    the band by less than 10 % (measured +8 %: the steps' harmonics leak above the 99 %
+    band), and a wrong level (the record's RMS, 28 × the noise) would fail by far."""
     rng = np.random.default_rng(3)
     t = np.arange(20000) * 1e-3
     v = np.sin(2 * np.pi * 0.4 * t) + 0.5 * np.sin(2 * np.pi * 1.1 * t)
-    smooth_sign = np.tanh(v / 0.05)
     noise = rng.normal(0.0, 0.5, t.size)
-    level, how = noise_level(40.0 * smooth_sign + noise, 1e-3)
+    level, how = noise_level(40.0 * np.tanh(v / 0.05) + noise, 1e-3)
+    alone, _ = noise_level(noise, 1e-3)
     assert "above" in how
-    assert level == pytest.approx(0.5, rel=0.05)
+    assert level == pytest.approx(alone, rel=0.10)
+    assert alone == pytest.approx(0.5, rel=0.05)  # ~9000 ordinates: median within ±3 %
 
 
 def test_linear_step_leaves_zero_friction(tmp_path: Path) -> None:

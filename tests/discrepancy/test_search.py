@@ -159,11 +159,14 @@ def test_below_resolution_gap_absorbed_by_two_effects_is_nothing_missing():
     assert "nearly as well" in outcome.notes[0]
 
 
-def _unpaid_outcome(residual: np.ndarray):
+def _unpaid_outcome(residual: np.ndarray, noise_above_band: bool = False):
     """Base model y₀ = sin(2π·5 t); the record is y₀ + ``residual`` + white noise, which the
-    only effect (a 3.1 Hz cosine, orthogonal to it) cannot absorb: no candidate pays."""
+    only effect (a 3.1 Hz cosine, orthogonal to it) cannot absorb: no candidate pays.
+    ``noise_above_band``: the noise level is given (its true value), as a kind that reads
+    it above the record's band states it."""
     rng = np.random.default_rng(9)
     base = np.sin(2 * np.pi * 5.0 * T_S)
+    given = {"sigma": np.array([0.005]), "noise_above_band": True} if noise_above_band else {}
     problem = Problem(
         kind="toy",
         base={"b": 0.0},
@@ -173,8 +176,21 @@ def _unpaid_outcome(residual: np.ndarray):
         predict=lambda v: base + v["b"] * F2,
         bias_fraction=0.0,
         drift_fraction=0.0,
+        **given,
     )
     return search(problem, (B,), lambda eff: [{"b": 0.1}], ())
+
+
+def test_slow_misfit_above_a_noise_read_above_the_band_is_not_nothing_missing():
+    """A 0.3 Hz misfit of 7 × the noise has no structure at the dominant frequency: with a
+    fourth-difference noise estimate it stays nothing_missing (coloured noise could be it);
+    with the noise read above the record's band it is unexplained, as its note says."""
+    misfit = 0.05 * np.sin(2 * np.pi * 0.3 * T_S)
+    assert _unpaid_outcome(misfit).verdict == "nothing_missing"
+    outcome = _unpaid_outcome(misfit, noise_above_band=True)
+    assert outcome.verdict == "unexplained"
+    assert "estimated above the record's band" in outcome.notes[0]
+    assert _unpaid_outcome(0.0 * T_S, noise_above_band=True).verdict == "nothing_missing"
 
 
 def test_residual_far_above_the_noise_at_the_dominant_frequency_is_not_nothing_missing():

@@ -38,8 +38,16 @@ measured force, both filtered by one zero-phase Gaussian filter L
 (:class:`InverseDynamics`): ``L u`` against ``m L(ẍ) + P + K L(x) + C L(ẋ) +
 L(non-linear terms)``, where L(ẋ) and L(ẍ) are the exact derivatives of the filtered
 position (the Gaussian's derivative kernels), so the comparison is exact for a linear model
-whatever the width. The width puts L's gain at one half at the motion's 99 % bandwidth
-(:func:`filter_width_samples`); the ends (8 widths) are trimmed. Coulomb friction is
+whatever the width. The width puts L's gain at one half at the wider of the force's and the
+motion's 99 % bandwidths (:func:`inverse_dynamics_width`: a zero-phase low-pass of the
+position before exact differentiation, and the same low-pass of the force, as parallel
+filtering in identification practice; the cut-off is stated in the notes); the ends (8
+widths) are trimmed. The white-noise levels of force and position are read from their
+spectra above their bands (:func:`noise_level`), where no systematic, velocity-correlated
+residual reaches. The parameters linear in the law (mass, K, C, P, k3, c2, and F through
+the sign of the velocity) are solved by a least-squares step from every start of every fit
+(:func:`linear_step`), jointly with the refitted base values and the sensor bias, so no
+base refit absorbs an effect before the effect is fitted. Coulomb friction is
 set-valued: where the velocity is within its noise of zero the mechanism may stick, and the
 model's friction force is the value in [−F, F] nearest the measured force. Robust when
 there is no restoring spring (a drive); it needs several samples per period of the motion
@@ -157,6 +165,8 @@ TRUNCATE = 8.0
 #: 0.25 and 0.5 on four records (two friction seeds and one control of the score table, and
 #: the drive of the tests): 0.25 named friction+preload on the drive, 0.5 all four right.
 VELOCITY_WIDTH_SHARE = 0.5
+#: σ dt f of a Gaussian whose gain at f is one half: exp(−(2π f σ dt)²/2) = ½.
+HALF_GAIN_SIGMA_S = float(np.sqrt(2 * np.log(2)) / (2 * np.pi))
 #: Narrowest width of the filter L [samples].
 MIN_WIDTH_SAMPLES = 1.5
 #: Output error: friction regularisation velocity as a share of the velocity range (the
@@ -480,7 +490,7 @@ def filter_width_samples(x: np.ndarray, dt: float) -> float:
     at least :data:`MIN_WIDTH_SAMPLES` (a narrower sampled kernel is no longer a good
     quadrature of its derivatives)."""
     f99 = 1.0 / (samples_per_period(x, dt) * dt)
-    return float(max(np.sqrt(2 * np.log(2)) / (2 * np.pi * f99 * dt), MIN_WIDTH_SAMPLES))
+    return float(max(HALF_GAIN_SIGMA_S / (f99 * dt), MIN_WIDTH_SAMPLES))
 
 
 def inverse_dynamics_width(u: np.ndarray, x: np.ndarray, dt: float) -> tuple[float, float]:
@@ -499,8 +509,8 @@ def inverse_dynamics_width(u: np.ndarray, x: np.ndarray, dt: float) -> tuple[flo
     exactly (its derivative kernels are the limit of central differences of the filtered
     position)."""
     f = max(bandwidth_Hz(u, dt), bandwidth_Hz(x, dt), 1e-12)
-    width = max(np.sqrt(2 * np.log(2)) / (2 * np.pi * f * dt), MIN_WIDTH_SAMPLES)
-    return float(width), float(np.sqrt(2 * np.log(2)) / (2 * np.pi * width * dt))
+    width = max(HALF_GAIN_SIGMA_S / (f * dt), MIN_WIDTH_SAMPLES)
+    return float(width), float(HALF_GAIN_SIGMA_S / (width * dt))
 
 
 def noise_level(s: np.ndarray, dt: float) -> tuple[float, str]:
@@ -1405,8 +1415,9 @@ class DrivenHooks:
             "method": setup.method,
             "method_reason": why,
             "differentiator": (
-                f"Gaussian filter L of width {setup.window:.3g} samples (zero phase, truncated "
-                f"at {TRUNCATE:g} widths) and its exact first and second derivatives; the "
+                f"Gaussian filter L of width {setup.window:.3g} samples (zero phase, gain 1/2 "
+                f"at {HALF_GAIN_SIGMA_S / (setup.window * setup.inverse.dt):.3g} Hz, truncated at "
+                f"{TRUNCATE:g} widths) and its exact first and second derivatives; the "
                 "measured force filtered by the same L"
             ),
             "substeps": setup.substeps if setup.method == "output_error" else None,

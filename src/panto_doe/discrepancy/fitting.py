@@ -84,9 +84,7 @@ class Problem:
     sensed_mass_kg: float | None = None
     acceleration: Callable[[dict[str, float]], np.ndarray] | None = None
     noise_above_band: bool = False
-    linear_step: (
-        Callable[[dict[str, float], list[str], np.ndarray], dict[str, float]] | None
-    ) = None
+    linear_step: Callable[[dict[str, float], list[str], np.ndarray], dict[str, float]] | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -106,6 +104,7 @@ class Problem:
             t_of = [self.t[self.channel == c] for c in np.unique(self.channel)]
             self.record_time = np.array([(np.mean(tc), np.ptp(tc)) for tc in t_of])
         self._last: tuple[tuple, np.ndarray] | None = None
+        self._layout: tuple[np.ndarray, list[tuple]] | None = None
 
     def output(self, values: dict[str, float]) -> np.ndarray:
         """The record the model predicts: ``predict`` of the base values updated by
@@ -194,23 +193,33 @@ def _box_lsq(a: np.ndarray, r: np.ndarray, bound: np.ndarray) -> np.ndarray:
     return best
 
 
+def _layout(problem: Problem, mask: np.ndarray) -> list[tuple]:
+    """Per channel: its masked and all sample indices, the bias–drift columns on the masked
+    ones, the scaled time of all, the sensor bounds — kept for the last ``mask`` object
+    (every evaluation of one fit uses the same mask)."""
+    if problem._layout is not None and problem._layout[0] is mask:
+        return problem._layout[1]
+    out = []
+    for i, c in enumerate(np.unique(problem.channel)):
+        idx = np.flatnonzero((problem.channel == c) & mask)
+        all_idx = np.flatnonzero(problem.channel == c)
+        centre, span = problem.record_time[i][0], max(float(problem.record_time[i][1]), 1e-12)
+        a = np.column_stack([np.ones(idx.size), (problem.t[idx] - centre) / span])
+        rng = max(float(problem.record_range[i]), 1e-12)
+        bound = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
+        out.append((int(c), idx, all_idx, a, (problem.t[all_idx] - centre) / span, bound))
+    problem._layout = (mask, out)
+    return out
+
+
 def _project(problem: Problem, r: np.ndarray, mask: np.ndarray):
     """Remove bias and drift per channel within the sensor bounds; residual and estimates."""
     out = np.empty_like(r)
     estimates = {}
-    for i, c in enumerate(np.unique(problem.channel)):
-        idx = np.flatnonzero((problem.channel == c) & mask)
-        all_idx = np.flatnonzero(problem.channel == c)
-        t_c = problem.t[all_idx]
-        centre, span = problem.record_time[i][0], max(float(problem.record_time[i][1]), 1e-12)
-        tau = (problem.t[idx] - centre) / span
-        a = np.column_stack([np.ones(idx.size), tau])
-        rng = max(float(problem.record_range[i]), 1e-12)
-        bound = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
+    for c, idx, all_idx, a, tau_all, bound in _layout(problem, mask):
         coef = _box_lsq(a, r[idx], bound)
-        tau_all = (t_c - centre) / span
         out[all_idx] = r[all_idx] - coef[0] - coef[1] * tau_all
-        estimates[int(c)] = (float(coef[0]), float(coef[1]))
+        estimates[c] = (float(coef[0]), float(coef[1]))
     return out, estimates
 
 
