@@ -4,7 +4,7 @@ Variants (each a whole ``simulate`` run, build + solve + statistics)
 --------
 fe_reference     EN 50318 reference set (FE line, 2-mass pantograph), 300 km/h, 10 spans
 fe_linear        the same with built-in linear dropper springs (the floor: no slack law)
-lumped_wbl88     the seed's reference run: WBL88 pantograph on the lumped line, 220 km/h
+lumped_wbl88     the paper's reference run: WBL88 pantograph on the lumped line, 220 km/h
 fe_wbl88         the WBL88 pantograph on the FE line at 300 km/h (any pantograph on any line)
 
 Prints per variant the median CPU time per simulated second (target for fe_reference: ≤ 1,
@@ -68,7 +68,7 @@ def main() -> None:
     )
     for name, (params, run) in variants.items():
         median = statistics.median(cpu[name])
-        steps = simulated[name] / run.time_step_s
+        steps = simulated[name] / run.resolved(params.catenary_kind).time_step_s
         per_sim = median / simulated[name]
         elements = (
             2 * (len(fe.mesh(params.catenary, run.n_spans).x_m) - 1)

@@ -1,4 +1,4 @@
-"""Convergence and discrimination of the FE catenary at 300 km/h (issue 10, section 3; slow).
+"""Convergence and discrimination of the FE catenary at 300 km/h (slow).
 
 The EN 50318 reference set on its 10-span line at 300 km/h (evaluation window: the two
 middle spans, σ of the 0–20 Hz filtered total contact force, the FE kind's default):
@@ -20,7 +20,7 @@ import pytest
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 
 PARAMS = load_parameter_set("en50318_2002_reference")
-RUN = RunConditions.from_dict({"speed_kmh": 300.0, "n_spans": 10})  # window: middle spans
+RUN = RunConditions.from_dict({"speed_kmh": 300.0, "n_spans": 10}).resolved("fe")  # middle spans
 SIGMA_TOL = 0.02  # the issue's convergence tolerance on σ (0–20 Hz)
 MAX_TOL = 0.03  # the issue's convergence tolerance on the actual maximum
 

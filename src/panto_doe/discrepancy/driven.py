@@ -1,4 +1,4 @@
-"""Experiment kind ``driven``: a one-DOF mechanism driven by a measured force (issue 13).
+"""Experiment kind ``driven``: a one-DOF mechanism driven by a measured force.
 
 Model: ``m ẍ + f(x, ẋ) = u(t)`` with u (the force, measured) and x (the position,
 measured), f the project's suspension law
@@ -212,6 +212,7 @@ class DrivenExperiment:
     validation_rows: tuple[int, int] | None = None
     method_given: bool = False
     tolerance: dict[str, float] = dataclasses.field(default_factory=dict)
+    candidates: tuple[str, ...] = ()
     rig = None
     parameter_set = None
 

@@ -8,7 +8,7 @@ are aligned to the measured ones by position along the line. Channels: (speed, s
 The strips' accelerations of the same runs, aligned the same way, are the input of the
 load cells' inertia effect (``sensor_inertia``, :mod:`.measurement`), whose scale is the
 parameter set's strip mass (a pantograph without strips has no such effect).
-A full-model run costs ≈ 1–2 s per speed (three spans), so each fit must converge in a few
+Every evaluation is a full-model run per speed (three spans), so each fit must converge in a few
 Gauss–Newton steps: it starts from a fingerprint seed where one exists (aerodynamic uplift:
 the mean-force residual against v², on which the uplift acts one to one, so the seed is
 nearly the answer) and stops as soon as a step changes the cost by less than ``LINE_TOL``
@@ -40,6 +40,11 @@ from panto_doe.discrepancy.search import SearchOutcome, noise_resolution, system
 from panto_doe.errors import InputError
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 from panto_doe.model.pantograph import strip_acceleration_column
+
+#: A line test is compared sample by sample up to its record's Nyquist frequency, not in the
+#: 0–20 Hz band of the statistics: its runs read the unfiltered band, and so take the step
+#: verified for it (:mod:`panto_doe.model.time_steps`).
+LINE_RECORD_LOWPASS_HZ = 0.0
 
 STRIPS = ("front", "rear")
 #: Function evaluations per candidate fit (each = one full-model run per speed); with the
@@ -91,6 +96,7 @@ def run_conditions(exp: Experiment, index: int, span_m: float) -> RunConditions:
     if isinstance(n, int) and "eval_spans" not in exp.conditions:
         values["eval_spans"] = (1, n) if n > 1 else (0, 1)
     values.setdefault("output_period_s", float(np.median(np.diff(run.table["time_s"].to_numpy()))))
+    values.setdefault("lowpass_hz", LINE_RECORD_LOWPASS_HZ)
     try:
         return RunConditions.from_dict(values)
     except InputError as exc:
@@ -216,7 +222,7 @@ def aero_uplift_seed(exp: Experiment, problem: Problem) -> float:
     """Uplift coefficient from the base model's mean total-force residual against v².
 
     The aerodynamic uplift c·v² reaches the strips through the frame's static balance one
-    to one (seed: static plus aerodynamic uplift), so the least-squares line through the
+    to one (Larsson & Drugge: static plus aerodynamic uplift), so the least-squares line through the
     origin of the mean total residual against v² is the missing change of c.
     """
     residual = problem.y - problem.predict({})
@@ -341,7 +347,7 @@ def review_line_outcome(exp: Experiment, problem: Problem, outcome: SearchOutcom
     base-model residual is above the resolution of the noise estimate
     (:func:`~panto_doe.discrepancy.search.noise_resolution`) and span-structured becomes
     ``unexplained`` with the best candidate reported, not named: a residual far above its
-    noise that no candidate explains is not "nothing missing" (issue 13).
+    noise that no candidate explains is not "nothing missing".
     """
     if outcome.verdict == "nothing_missing":
         _refuse_nothing_missing(exp, problem, outcome)

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import html
 import json
+import math
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
@@ -22,9 +23,9 @@ from panto_doe.errors import InputError
 from panto_doe.report import figures
 from panto_doe.report.criteria import criteria_table
 from panto_doe.report.optimization import desirability_key, desirability_section, ridge_section
+from panto_doe.report.page import ANOVA_TITLES, write_page
 from panto_doe.report.page import image as _image
 from panto_doe.report.page import table as _table
-from panto_doe.report.page import write_page
 from panto_doe.report.reference import (
     REFERENCE_NAME,
     TABLE3_RESPONSE,
@@ -47,6 +48,7 @@ from panto_doe.results_folder import (
 NAMED_ANALYSIS_FILES = (
     "effects.csv",
     "anova.csv",
+    "coefficients.csv",
     "lenth.json",
     "verdicts.csv",
     "alias_structure.csv",
@@ -106,6 +108,7 @@ def _summary(lock: dict[str, Any], runs: pd.DataFrame | None) -> str:
             f"{study['run']['n_spans']} spans, evaluation window "
             f"{study['run']['eval_spans']} [first, last)",
         ),
+        ("statistics", _band_text(lock.get("statistics"))),
         ("responses", ", ".join(study["responses"])),
         ("versions", ", ".join(f"{k} {v}" for k, v in lock["versions"].items())),
     ]
@@ -115,6 +118,16 @@ def _summary(lock: dict[str, Any], runs: pd.DataFrame | None) -> str:
     factors = pd.DataFrame(study["factors"]) if study["factors"] else None
     factor_html = _table(factors, "factors") if factors is not None else "<p>No factors.</p>"
     return f'<table class="summary">{body}</table>{factor_html}'
+
+
+def _band_text(band: dict[str, Any] | None) -> str:
+    """What the responses read, in words, from the lock's ``statistics`` entry."""
+    if not band:
+        return "not recorded (a results folder written before the band was recorded)"
+    step = f"solver step {band['time_step_s']:g} s"
+    if band["time_step_s"] > band["verified_time_step_s"]:
+        step += f", coarser than the {band['verified_time_step_s']:g} s verified"
+    return f"{band['band']}; {step}"
 
 
 def _parameters(lock: dict[str, Any]) -> str:
@@ -167,7 +180,7 @@ def _criteria(runs: pd.DataFrame) -> str:
     loss = int((~table["no_contact_loss_risk"]).sum())
     sigma = int((~table["std_within_0.3_mean"]).sum())
     return (
-        f"<p>Both strips together. F_m − 3σ > 0 (seed, Eq. 1) fails in {loss} of "
+        f"<p>Both strips together. F_m − 3σ > 0 (Larsson & Drugge, Eq. 1) fails in {loss} of "
         f"{len(table)} runs; σ ≤ 0.3 F_m (TSI) fails in {sigma} of {len(table)} runs.</p>"
         + _table(table)
     )
@@ -211,7 +224,7 @@ def _num(value: object, unit: str | None = None, digits: int = 3) -> str:
 
 
 def _reference(out_dir: Path) -> str:
-    """The seed's Table 3 beside the study, from the files the analysis wrote
+    """The paper's Table 3 beside the study, from the files the analysis wrote
     (:mod:`panto_doe.study.table3`)."""
     comparison = _read_csv(out_dir / TABLE3_COMPARISON_FILE)
     if comparison is None:
@@ -220,10 +233,10 @@ def _reference(out_dir: Path) -> str:
     figure_dir = out_dir / FIGURES_DIR
     figures.save_figure(figures.reference_effects_figure(comparison), figure_dir, "table3")
     parts = [
-        "<h3>Beside the seed's Table 3</h3>",
+        "<h3>Beside the paper's Table 3</h3>",
         f"<p>{html.escape(typo_note(comparison))}</p>",
         f"<p>{same} of {len(comparison)} effects have the sign printed in Table 3. With one "
-        "unreplicated run per cell, Lenth's margin of error on the seed's own effects is about "
+        "unreplicated run per cell, Lenth's margin of error on the paper's own effects is about "
         "11.6 N, so even C and F sit near it.</p>",
     ]
     runs = _read_csv(out_dir / TABLE3_RUNS_FILE)
@@ -238,7 +251,7 @@ def _reference(out_dir: Path) -> str:
             f"RMSE = {_num(agreement['rmse_N'], 'N')}; mean {_num(agreement['mean_model_N'], 'N')}"
             f" (seed {_num(agreement['mean_seed_N'], 'N')}). Written to {TABLE3_RUNS_FILE} and "
             f"{TABLE3_AGREEMENT_FILE}.</p>"
-            + _image(figure_dir / "table3_runs.png", "Per run: seed Table 3 against this study")
+            + _image(figure_dir / "table3_runs.png", "Per run: the paper's Table 3 vs this study")
         )
     parts.append(_table(comparison))
     parts.append(
@@ -284,7 +297,38 @@ def _verdict_section(folder: Path, summary: dict[str, Any] | None) -> str:
     )
 
 
+def _with_total(anova: pd.DataFrame, summary: dict[str, Any] | None) -> pd.DataFrame:
+    """The ANOVA table with its Total row (corrected total DF and SS, from the analysis)."""
+    total = (summary or {}).get("ss_total")
+    if total is None or not math.isfinite(total):
+        return anova
+    row = pd.DataFrame([{"term": "Total", "df": summary.get("df_total"), "sum_sq": total}])
+    return pd.concat([anova, row], ignore_index=True)
+
+
+def _coefficients_section(folder: Path, unit: str | None) -> str:
+    coefficients = _read_csv(folder / "coefficients.csv")
+    if coefficients is None or coefficients.empty:
+        return ""
+    u = f" [{unit}]" if unit else ""
+    shown = coefficients.rename(
+        columns={
+            **ANOVA_TITLES,
+            "effect": f"Effect{u}",
+            "coefficient": f"Coef{u}",
+            "std_err": f"SE Coef{u}",
+        }
+    )
+    return (
+        "<h3>Coded coefficients</h3>"
+        "<p>The ANOVA model's terms in coded units (−1, +1): Effect = 2 × Coef; SE Coef from "
+        "the model's error term (pooled terms included), T-value = Coef / SE Coef.</p>"
+        + _table(shown)
+    )
+
+
 def _anova_section(anova: pd.DataFrame, summary: dict[str, Any] | None) -> str:
+    anova = _with_total(anova, summary)
     text = "<h3>ANOVA</h3>"
     if summary:
         text += (
@@ -295,7 +339,7 @@ def _anova_section(anova: pd.DataFrame, summary: dict[str, Any] | None) -> str:
             f" R² = {_num(summary.get('r2'))}, adjusted R² = {_num(summary.get('adj_r2'))}, "
             f"predicted R² = {_num(summary.get('pred_r2'))}.</p>"
         )
-    return text + _table(anova)
+    return text + _table(anova.rename(columns=ANOVA_TITLES))
 
 
 def _alias_section(folder: Path, summary: dict[str, Any] | None) -> str:
@@ -373,6 +417,18 @@ def _canonical_section(folder: Path) -> str:
     return text
 
 
+def _sensitivity_figure(indices: pd.DataFrame, response: str) -> tuple[figures.Figure, str]:
+    """The figure of a ``sensitivity.csv`` (by its columns: a Sobol', a Morris or a Latin
+    hypercube analysis) and its caption."""
+    if "ST" in indices:
+        return figures.sobol_figure(indices, response), "Sobol' indices S1 and ST"
+    if "mu_star" in indices:
+        caption = "Morris screening, μ* against σ of the elementary effects"
+        return figures.morris_figure(indices, response), caption
+    caption = "standardised regression and partial rank correlation coefficients (Latin hypercube)"
+    return figures.sensitivity_figure(indices, response), caption
+
+
 def _analysis(folder: Path, response: str, reference: bool, out_dir: Path) -> str:
     parts = [f"<h2>Analysis of {html.escape(response)}</h2>"]
     summary = _read_json(folder / "summary.json")
@@ -393,6 +449,7 @@ def _analysis(folder: Path, response: str, reference: bool, out_dir: Path) -> st
     anova = _read_csv(folder / "anova.csv")
     if anova is not None:
         parts.append(_anova_section(anova, summary))
+        parts.append(_coefficients_section(folder, unit))
     parts.append(_canonical_section(folder))
     surface_unit = (_read_json(folder / "response_surface.json") or {}).get("response_unit")
     parts.append(ridge_section(folder, response, out_dir / FIGURES_DIR, surface_unit))
@@ -408,16 +465,9 @@ def _analysis(folder: Path, response: str, reference: bool, out_dir: Path) -> st
     if indices is not None:
         parts.append("<h3>sensitivity</h3>" + _table(indices))
         stem = f"sensitivity_{response}".replace(".", "_")
-        figures.save_figure(
-            figures.sensitivity_figure(indices, response), out_dir / FIGURES_DIR, stem
-        )
-        parts.append(
-            _image(
-                out_dir / FIGURES_DIR / f"{stem}.png",
-                f"{response}: standardised regression and partial rank correlation "
-                "coefficients (Latin hypercube)",
-            )
-        )
+        figure, caption = _sensitivity_figure(indices, response)
+        figures.save_figure(figure, out_dir / FIGURES_DIR, stem)
+        parts.append(_image(out_dir / FIGURES_DIR / f"{stem}.png", f"{response}: {caption}"))
     for note in sorted(folder.glob("*.txt")):
         if note.name == ANALYSIS_ERRORS_FILE:
             continue  # shown with the failed runs
@@ -431,7 +481,7 @@ def _analysis(folder: Path, response: str, reference: bool, out_dir: Path) -> st
 def key_results(out_dir: Path) -> list[str]:
     """The numbers an engineer reads first, from the results folder: runs done, criteria,
     the largest effects with their verdict (or the stationary point of a response surface),
-    the agreement with the seed's Table 3."""
+    the agreement with the paper's Table 3."""
     out_dir = Path(out_dir)
     lock = read_lock(out_dir)
     study = lock["study"]
@@ -498,7 +548,7 @@ def key_results(out_dir: Path) -> list[str]:
             mains = comparison["term"][same & (comparison["term"].str.len() == 1)]
             agreement = _read_json(out_dir / TABLE3_AGREEMENT_FILE)
             text = (
-                f"Signs as in the seed's Table 3: {int(same.sum())} of {len(comparison)} "
+                f"Signs as in the paper's Table 3: {int(same.sum())} of {len(comparison)} "
                 f"effects; main effects agreeing: {', '.join(mains) or 'none'}"
             )
             if agreement:

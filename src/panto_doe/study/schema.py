@@ -9,7 +9,7 @@ speed.
 References
 ----------
 Larsson & Drugge, "Dynamic behaviour of pantographs due to different wear situations"
-(the seed): Table 2 ranges, the 2^4 design of Table 3 at 220 km/h, 12 spans with the two
+(the paper): Table 2 ranges, the 2^4 design of Table 3 at 220 km/h, 12 spans with the two
 intermediate spans evaluated.
 """
 
@@ -70,8 +70,8 @@ class RunSpec(StrictModel):
     )
     n_spans: int | None = Field(
         default=None,
-        description="a whole number of spans (the model's rule: panto_doe.model.run."
-        "check_spans); the model's default (12) when omitted",
+        description="a whole number of spans, the same rule as panto-doe simulate --spans; "
+        "the model's default (12) when omitted",
     )
     eval_spans: list[int] | None = Field(
         default=None,
@@ -80,13 +80,19 @@ class RunSpec(StrictModel):
     )
     time_step_s: float | None = Field(
         default=None,
-        description="a solver step in s inside the model's verified range "
-        "(panto_doe.model.run.TIME_STEP_RANGE_S); the model's default when omitted",
+        description="a solver step in s, 3.125e-5 ≤ h ≤ 1e-3; the step verified for the "
+        "line and the band read when omitted (docs/time_steps.md)",
+    )
+    lowpass_hz: float | None = Field(
+        default=None,
+        ge=0,
+        description="low-pass corner in Hz of the contact force the statistics read: 0 for "
+        "the unfiltered force; the standards' 0–20 Hz band when omitted",
     )
     trailing_pantographs_m: list[float] = Field(
         default_factory=list,
-        description="distances [m] of further pantographs behind the leading one (the "
-        "model's limit: panto_doe.model.metrics.MAX_PANTOGRAPHS in all)",
+        description="distances [m] of further pantographs behind the leading one (a list "
+        "longer than the model takes is refused, naming its limit)",
     )
     configuration: Literal["full", "reduced"] | None = Field(
         default=None,
@@ -181,9 +187,7 @@ class AnalysisSpec(StrictModel):
     """Which analyses to run (default: those that fit the design), the pooling rule and the
     multi-response optimisation of response surfaces."""
 
-    models: list[AnalysisModel] | None = Field(
-        default=None, description="effects, anova, response_surface, sensitivity"
-    )
+    models: list[AnalysisModel] | None = Field(default=None, description=", ".join(ANALYSES))
     pooling: PoolingSpec = Field(default_factory=PoolingSpec, description="{rule, order}")
     optimize: OptimizeSpec | None = Field(
         default=None, description="{goals: [{response, goal, low, high, target, weight}], region}"
