@@ -8,6 +8,7 @@ friction declared). Each code version runs in its own process; the CPU time
 
     python benchmarks/bench_driven_axis.py                       # this checkout
     python benchmarks/bench_driven_axis.py --baseline-src OTHER/src   # and another checkout
+    python benchmarks/bench_driven_axis.py --samples 8000 --coulomb-N 0 --baseline-src OTHER/src
 
 ``--baseline-src`` is the ``src`` folder of another checkout (e.g. main's) put first on
 ``sys.path`` of its process. CPU time, not wall time: the machine may be shared.
@@ -35,7 +36,7 @@ spec.loader.exec_module(axis)
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.workflow import diagnose
 folder = Path(sys.argv[2])
-rec = axis.record(axis.Axis(), int(sys.argv[3]), n=25_000)
+rec = axis.record(axis.Axis(coulomb_N=float(sys.argv[5])), int(sys.argv[3]), n=int(sys.argv[4]))
 cols = ("time_s", "force_N", "position_m")
 pd.DataFrame({c: rec[c] for c in cols}).to_csv(folder / "axis.csv", index=False)
 doc = {"kind": "driven", "data": "axis.csv",
@@ -55,7 +56,7 @@ print(json.dumps({"cpu_s": cpu, "verdict": out.verdict,
 """
 
 
-def run(src: Path, seed: int) -> dict:
+def run(src: Path, seed: int, samples: int, coulomb_N: float) -> dict:
     """Analyse the record in a fresh process with ``src`` first on its path."""
     env = {**os.environ, "PYTHONPATH": str(src)}
     with tempfile.TemporaryDirectory() as tmp:
@@ -67,6 +68,8 @@ def run(src: Path, seed: int) -> dict:
                 str(ROOT / "tests" / "discrepancy" / "positioning_axis.py"),
                 tmp,
                 str(seed),
+                str(samples),
+                str(coulomb_N),
             ],
             env=env,
             check=True,
@@ -80,10 +83,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--baseline-src", type=Path, default=None)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--samples", type=int, default=25_000)
+    parser.add_argument("--coulomb-N", type=float, default=20.4, help="0: the control")
     args = parser.parse_args()
-    rows = {"this checkout": run(ROOT / "src", args.seed)}
+    how = (args.seed, args.samples, args.coulomb_N)
+    rows = {"this checkout": run(ROOT / "src", *how)}
     if args.baseline_src is not None:
-        rows["baseline"] = run(args.baseline_src.resolve(), args.seed)
+        rows["baseline"] = run(args.baseline_src.resolve(), *how)
     for label, row in rows.items():
         print(f"{label:14s} CPU {row['cpu_s']:7.1f} s  {row['verdict']:15s} {row['named']}")
         print(f"{'':14s} {row['fitted']}")

@@ -138,7 +138,7 @@ def test_linear_step_leaves_zero_friction(tmp_path: Path) -> None:
     friction = next(e for e in case.library if e.name == "friction")
     specs = [*friction.params, *case.refit]
     start = {"friction_N": 0.0, "mass_kg": 90.0, "viscous_damping_Ns_per_m": 150.0}
-    res = fit(case.problem, specs, [start], max_nfev=1)
+    res = fit(case.problem, specs, [{**start, "sensor_delay_s": 0.0}], max_nfev=1)
     assert res.values["friction_N"] == pytest.approx(20.4, rel=0.03)
     assert res.values["mass_kg"] == pytest.approx(95.1, rel=0.03)
     assert res.values["viscous_damping_Ns_per_m"] == pytest.approx(203.5, rel=0.03)
@@ -159,13 +159,22 @@ def test_coulomb_friction_named_on_the_positioning_axis(tmp_path: Path, seed: in
     assert outcome.chosen.gap_after <= 0.4 * outcome.gap_before
 
 
+def test_channel_timing_refitted_within_one_sample(tmp_path: Path) -> None:
+    """The generator's force is a command held over the interval after its sample, so it
+    acts on average half a sample (0.5 ms) after its time stamp: the base fit of a
+    frictionless record refits the force channel's timing (driven.timing_spec) near −0.5 ms
+    (within 0.2 ms: the controller reacts to the encoder's steps, so position noise and
+    force are correlated) and the declared bound of one sample, ±1 ms, is not reached."""
+    case = driven_case(load_experiment(_experiment(tmp_path, 0.0, 4, 6000)))
+    assert [p.name for p in case.refit][-1] == "sensor_delay_s"
+    start = {p.name: case.problem.base[p.name] for p in case.refit}
+    delay = fit(case.problem, list(case.refit), [start]).values["sensor_delay_s"]
+    assert delay == pytest.approx(-5e-4, abs=2e-4)
+
+
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="missed target: the frictionless axis answers explained (measured, seed 1); the "
-    "named effect and its cause not yet examined",
-)
-def test_positioning_axis_without_friction_nothing_missing(tmp_path: Path) -> None:
-    _case, outcome = diagnose(load_experiment(_experiment(tmp_path, 0.0, 1, 25_000)))
+@pytest.mark.parametrize("seed", [1, 7])
+def test_positioning_axis_without_friction_nothing_missing(tmp_path: Path, seed: int) -> None:
+    _case, outcome = diagnose(load_experiment(_experiment(tmp_path, 0.0, seed, 25_000)))
     assert outcome.verdict == "nothing_missing"
     assert outcome.null.values["mass_kg"] == pytest.approx(95.1, rel=0.05)

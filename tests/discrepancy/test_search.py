@@ -123,10 +123,10 @@ G_AMPLITUDE = np.sqrt(2) * 0.3 * SIGMA
 G_SHAPE = np.sin(2 * np.pi * 0.3 * T_S)
 
 
-def _below_resolution_outcome(b_direction: np.ndarray):
+def _below_resolution_outcome(b_direction: np.ndarray, sigma_read: float = SIGMA):
     """A structured residual G_AMPLITUDE · G_SHAPE below the noise-estimate resolution,
-    which effect a reproduces exactly. The noise level is given (σ, not estimated), so the
-    closure is exact and only the rival rule acts."""
+    which effect a reproduces exactly. The noise level is given (``sigma_read``, default
+    the true σ, not estimated), so the closure is exact and only the rival rule acts."""
     rng = np.random.default_rng(5)
     sigma = SIGMA
     g = G_AMPLITUDE * G_SHAPE
@@ -140,7 +140,7 @@ def _below_resolution_outcome(b_direction: np.ndarray):
         predict=lambda v: v["a"] * g + v["b"] * b_direction,
         bias_fraction=0.0,
         drift_fraction=0.0,
-        sigma=np.array([sigma]),
+        sigma=np.array([sigma_read]),
     )
     return search(problem, library, lambda eff: [{eff.params[0].name: 1.0}], ())
 
@@ -148,6 +148,18 @@ def _below_resolution_outcome(b_direction: np.ndarray):
 def test_below_resolution_gap_named_only_when_one_effect_has_its_signature():
     outcome = _below_resolution_outcome(np.cos(2 * np.pi * 4.3 * T_S))  # b: another shape
     assert outcome.verdict == "explained" and outcome.chosen.name == "a_effect"
+
+
+def test_no_gap_is_nothing_missing_whatever_delta_bic_says():
+    """The same record with the noise read 1.5 × too high (as above a closed-loop drive's
+    band, where the controller's response to encoder steps adds to the sensor's noise): the
+    base model's mean square, 1.09 σ², is below the σ̂² = 2.25 σ² read, so its gap is 0.
+    Effect a still pays by ΔBIC, but a gap of 0 has no share to close (before: 0/0 counted
+    as all of it, and a was named beside a gap of 0)."""
+    outcome = _below_resolution_outcome(np.cos(2 * np.pi * 4.3 * T_S), sigma_read=1.5 * SIGMA)
+    assert outcome.gap_before == 0.0
+    assert outcome.verdict == "nothing_missing"
+    assert "a_effect passed ΔBIC" in outcome.notes[0] and "(gap 0)" in outcome.notes[0]
 
 
 def test_below_resolution_gap_absorbed_by_two_effects_is_nothing_missing():

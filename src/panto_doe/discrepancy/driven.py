@@ -85,8 +85,8 @@ import numba
 import numpy as np
 import pandas as pd
 import yaml
+from scipy.fft import irfft, next_fast_len, rfft
 from scipy.ndimage import gaussian_filter1d
-from scipy.signal import oaconvolve
 
 from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
@@ -191,6 +191,15 @@ MIN_NOISE_ORDINATES = 32
 #: Seed of the force-noise realisation whose response the plausibility check allows
 #: (fixed: a record's verdict does not depend on the run).
 INPUT_NOISE_SEED = 0
+#: Parameters whose filtered regressor enters the inverse-dynamics force linearly.
+LINEAR_NAMES = (
+    "mass_kg",
+    "stiffness_N_per_m",
+    "viscous_damping_Ns_per_m",
+    "progressive_stiffness_N_per_m3",
+    "quadratic_damping_Ns2_per_m2",
+    "friction_N",
+)
 
 
 @dataclass(frozen=True)
@@ -583,49 +592,47 @@ class InverseDynamics:
         radius = int(TRUNCATE * self.width + 0.5)  # scipy.ndimage's kernel radius
         impulse = np.zeros(2 * radius + 1)
         impulse[radius] = 1.0
-        self._kernel = gaussian_filter1d(impulse, self.width, truncate=TRUNCATE, mode="constant")
-        self._valid = slice(e - radius, len(t) - e - radius)
+        kernel = gaussian_filter1d(impulse, self.width, truncate=TRUNCATE, mode="constant")
+        self._fft_size = next_fast_len(len(t) + kernel.size - 1, real=True)
+        self._kernel_spectrum = rfft(kernel, self._fft_size)
+        # the full convolution's sample j + radius is the filtered sample j
+        self._valid = slice(e + radius, len(t) - e + radius)
+        self._regressors = self._filtered_regressors()
 
     def filtered_kept(self, s: np.ndarray) -> np.ndarray:
-        """(L s) on the kept samples: L's kernel applied by overlap-add FFT convolution
-        where it lies inside the record — the same values as :func:`gaussian` there (no
-        edge mode enters), at a cost independent of the width."""
-        return oaconvolve(s, self._kernel, mode="valid")[self._valid]
+        """(L s) on the kept samples: L's kernel applied by FFT convolution (its spectrum
+        computed once) where it lies inside the record — the same values as
+        :func:`gaussian` there (no edge mode enters), at a cost independent of the width."""
+        spectrum = rfft(s, self._fft_size) * self._kernel_spectrum
+        return irfft(spectrum, self._fft_size)[self._valid]
 
     @property
     def y(self) -> np.ndarray:
         return self.Lu[self.keep]
 
     def predict(self, values: dict[str, float]) -> np.ndarray:
-        linear = (
-            values["mass_kg"] * self.La
-            + values["preload_N"]
-            + values["stiffness_N_per_m"] * self.Lx
-            + values["viscous_damping_Ns_per_m"] * self.Lv
-        )
-        raw = np.zeros_like(self.x)
-        nonlinear = (
-            values["end_stop_stiffness_N_per_m"] != 0.0
-            or values["progressive_stiffness_N_per_m3"] != 0.0
-            or values["quadratic_damping_Ns2_per_m2"] != 0.0
-        )
-        if nonlinear:
-            raw += smooth_force(values, self.x, self.v_hat, self.smoothing) - (
+        """The filtered force of the law: a combination of the filtered regressors
+        (:meth:`regressors`) plus, filtered, the end stop's part and friction's set-valued
+        part on the samples where the mechanism may stick."""
+        reg = self._regressors
+        out = values["preload_N"] + sum(values[name] * reg[name] for name in LINEAR_NAMES)
+        raw = None
+        if values["end_stop_stiffness_N_per_m"] != 0.0:
+            law = values | {"progressive_stiffness_N_per_m3": 0.0}
+            law |= {"quadratic_damping_Ns2_per_m2": 0.0}
+            raw = smooth_force(law, self.x, self.v_hat, self.smoothing) - (
                 values["preload_N"]
                 + values["stiffness_N_per_m"] * self.x
                 + values["viscous_damping_Ns_per_m"] * self.v_hat
             )
         f = values["friction_N"]
-        if f != 0.0:
+        if f != 0.0 and self.stuck.any():
             stuck = self.stuck
             law = smooth_force(values, self.x[stuck], self.v_hat[stuck], self.smoothing)
             rest = values["mass_kg"] * self.La[stuck] + law
-            raw += f * np.sign(self.v_hat)
-            raw[stuck] = np.clip(self.u[stuck] - rest, -f, f)
-        linear = linear[self.keep]
-        if nonlinear or f != 0.0:
-            linear = linear + self.filtered_kept(raw)
-        return linear
+            raw = np.zeros_like(self.x) if raw is None else raw
+            raw[stuck] += np.clip(self.u[stuck] - rest, -f, f) - f * np.sign(self.v_hat[stuck])
+        return out if raw is None else out + self.filtered_kept(raw)
 
     def residual_sigma(self, values: dict[str, float], sigma_u: float) -> float:
         """Noise of L u − model: white noise of u through L, of x through the model's
@@ -641,19 +648,22 @@ class InverseDynamics:
         g0 = gaussian_gain(self.width, 0, self.dt)
         return float(np.hypot(g0 * sigma_u, self.sigma_x * np.sqrt(np.sum(kernel**2))))
 
-    def regressors(self) -> dict[str, np.ndarray]:
-        """Filtered regressors of the parameters linear in the law (equation error)."""
-        L = lambda s: gaussian(s, self.width, self.dt)[self.keep]  # noqa: E731
+    def _filtered_regressors(self) -> dict[str, np.ndarray]:
         v = self.v_hat
         return {
             "mass_kg": self.La[self.keep],
             "stiffness_N_per_m": self.Lx[self.keep],
             "viscous_damping_Ns_per_m": self.Lv[self.keep],
             "preload_N": np.ones(self.t.size),
-            "progressive_stiffness_N_per_m3": L(self.x**3),
-            "quadratic_damping_Ns2_per_m2": L(v * np.abs(v)),
-            "friction_N": L(np.sign(v)),
+            "progressive_stiffness_N_per_m3": self.filtered_kept(self.x**3),
+            "quadratic_damping_Ns2_per_m2": self.filtered_kept(v * np.abs(v)),
+            "friction_N": self.filtered_kept(np.sign(v)),
         }
+
+    def regressors(self) -> dict[str, np.ndarray]:
+        """Filtered regressors of the parameters linear in the law (equation error), on the
+        kept samples; friction's is L(sign v̂) (sliding everywhere)."""
+        return self._regressors
 
 
 def bandwidth_Hz(x: np.ndarray, dt: float) -> float:
@@ -1129,6 +1139,32 @@ def _input_noise(
     return response
 
 
+def timing_spec(dt: float) -> ParamSpec:
+    """The force channel's timing against the position's, within one sampling interval
+    ``dt``: a nuisance every inverse-dynamics model refits (as the sensor's bias), not an
+    effect.
+
+    A sampled record aligns its channels only to within one interval: a force that is a
+    digital drive's command acts over the interval after its sample (zero-order hold: on
+    average dt/2 later than its time stamp), a multiplexed acquisition reads its channels up
+    to dt apart, and a sample may stand for an instant or for its interval's mean. Inverse
+    dynamics compares the force with the position's second derivative sample by sample, so
+    such a skew leaves a residual proportional to the force's rate that a long, quiet record
+    resolves: half a millisecond at 1 kHz was ΔBIC −314 on a frictionless axis, named as a
+    ``sensor_delay`` although nothing was missing (``tests/discrepancy/
+    test_positioning_axis.py``). Delays beyond one interval remain the ``sensor_delay``
+    candidate's.
+    """
+    return ParamSpec(
+        measurement.DELAY,
+        -dt,
+        dt,
+        0.1 * dt,
+        (-dt, dt),
+        "the record's sampling: channels aligned to within one sampling interval",
+    )
+
+
 def sensor_specs(exp: DrivenExperiment, scales) -> tuple[ParamSpec, ...]:
     """Output error: the force sensor's bias and drift as bounded input parameters."""
     out = []
@@ -1338,6 +1374,9 @@ def driven_case(exp: DrivenExperiment):
     problem, setup = driven_problem(exp)
     effects = driven_effects(setup.scales)
     refit = refit_specs(exp, effects, setup.scales)
+    if setup.method == "inverse_dynamics":
+        refit = (*refit, timing_spec(setup.inverse.dt))
+        problem.base[measurement.DELAY] = 0.0
     if setup.method == "output_error":
         refit = (
             refit

@@ -176,6 +176,9 @@ def _box_lsq(a: np.ndarray, r: np.ndarray, bound: np.ndarray) -> np.ndarray:
     The unconstrained solution when it is inside the box; otherwise the optimum lies on an
     edge: each coefficient fixed at each bound, the other solved and clipped.
     """
+    if bound[1] == 0.0:  # no drift allowed: the edge c₁ = 0, c₀ solved and clipped
+        c0 = np.clip(a[:, 0] @ r / max(a[:, 0] @ a[:, 0], 1e-300), -bound[0], bound[0])
+        return np.array([c0, 0.0])
     coef = np.linalg.lstsq(a, r, rcond=None)[0]
     if np.all(np.abs(coef) <= bound):
         return coef

@@ -50,6 +50,8 @@ within ±T/2, time constants up to 2T (corners down to 1/(4πT)).
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.signal import cont2discrete, lfilter, lfilter_zi
 
@@ -168,10 +170,17 @@ def _lowpass(y: np.ndarray, step: float, den: list[float]) -> np.ndarray:
     discrete filter is the same, but a τ far below dt no longer puts 1/τ² into the state
     matrix (which overflowed cont2discrete's matrix exponential).
     """
-    b, a, _ = cont2discrete(([1.0], den), step, method="foh")
+    b, a, zi = _discrete_lowpass(float(step), tuple(den))
+    return lfilter(b, a, y, zi=zi * y[0])[0]
+
+
+@functools.lru_cache(maxsize=64)
+def _discrete_lowpass(step: float, den: tuple[float, ...]):
+    """(b, a, unit initial state) of :func:`_lowpass`'s discrete filter, kept for the last
+    steps: a fit applies one chain to several signals (the inverse-dynamics regressors)."""
+    b, a, _ = cont2discrete(([1.0], list(den)), step, method="foh")
     b = np.atleast_1d(np.squeeze(b))
-    zi = lfilter_zi(b, a) * y[0]
-    return lfilter(b, a, y, zi=zi)[0]
+    return b, a, lfilter_zi(b, a)
 
 
 def apply_chain(
@@ -205,8 +214,9 @@ def apply_chain(
     if delay == 0.0 and not filters and GAIN not in values:
         return y
     out = np.array(y, float)
-    for c in np.unique(channel):
-        idx = np.flatnonzero(channel == c)
+    one = channel.size == 0 or bool(np.all(channel == channel[0]))  # one channel: no sort
+    for c in channel[:1] if one else np.unique(channel):
+        idx = slice(None) if one else np.flatnonzero(channel == c)
         tc, seg = t[idx], out[idx]
         dt = float(np.median(np.diff(tc)))
         for tau, den in filters:

@@ -35,7 +35,10 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    candidate closes ≥ 80 % of it (the plain share) and beats every
    candidate of other effects by ΔBIC ≤ −10: its ΔBIC then rests on differences the noise
    estimate cannot tell from noise, and only a signature specific to one effect says which
-   (:func:`_unresolved_gap_objection`).
+   (:func:`_unresolved_gap_objection`). A gap of 0 (the base model's residual no larger
+   than the white-noise level) has no share to close: ``nothing_missing``, whatever ΔBIC
+   says: the share closed would be 0/0, and a candidate fitting what the noise estimate
+   calls noise is no missing effect.
 6. Never "nothing missing" for a residual far above the noise: when no candidate pays (or
    the best fails the held-back check) but the base model's systematic residual is above
    the resolution of the noise estimate and not white at the record's dominant frequency,
@@ -545,6 +548,11 @@ def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> Sear
     ranked = _ranked(candidates)
     if not ranked or ranked[0].delta_bic > -DELTA_BIC_MARGIN:
         return _nothing_missing(problem, null, candidates)
+    if systematic(problem, null) == 0.0:  # no gap: nothing a candidate could close
+        why = "the base model's residual is no larger than the white-noise level (gap 0)"
+        return _nothing_missing(
+            problem, null, candidates, [f"{ranked[0].name} passed ΔBIC but {why}"]
+        )
     gap_before = nrmse(problem, null)
     picked = _plausible_best(ranked)
     if picked is None:
