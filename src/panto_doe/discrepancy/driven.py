@@ -92,7 +92,7 @@ from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
 from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field
-from panto_doe.discrepancy.fitting import Problem, fit, noise_std
+from panto_doe.discrepancy.fitting import Problem, fit, integrated_time, noise_std
 from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
 from panto_doe.errors import InputError
@@ -634,19 +634,40 @@ class InverseDynamics:
             raw[stuck] += np.clip(self.u[stuck] - rest, -f, f) - f * np.sign(self.v_hat[stuck])
         return out if raw is None else out + self.filtered_kept(raw)
 
-    def residual_sigma(self, values: dict[str, float], sigma_u: float) -> float:
-        """Noise of L u − model: white noise of u through L, of x through the model's
-        linear kernel m L″ + C L′ + K L (one kernel: its parts are correlated)."""
+    def _noise_kernels(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        """Impulse responses of L u − model to the force's and to the position's noise: L,
+        and the model's linear kernel m L″ + C L′ + K L (one kernel: its parts are
+        correlated)."""
         n = 2 * edge_samples(self.width) + 1
         impulse = np.zeros(2 * n)
         impulse[n] = 1.0
-        kernel = (
+        position = (
             values["mass_kg"] * gaussian(impulse, self.width, self.dt, 2)
             + values["viscous_damping_Ns_per_m"] * gaussian(impulse, self.width, self.dt, 1)
             + values["stiffness_N_per_m"] * gaussian(impulse, self.width, self.dt, 0)
         )
-        g0 = gaussian_gain(self.width, 0, self.dt)
-        return float(np.hypot(g0 * sigma_u, self.sigma_x * np.sqrt(np.sum(kernel**2))))
+        return gaussian(impulse, self.width, self.dt, 0), position
+
+    def residual_sigma(self, values: dict[str, float], sigma_u: float) -> float:
+        """Noise of L u − model: white noise of u through L, of x through the model's
+        linear kernel (:meth:`_noise_kernels`)."""
+        force, position = self._noise_kernels(values)
+        return float(
+            np.hypot(
+                sigma_u * np.sqrt(np.sum(force**2)), self.sigma_x * np.sqrt(np.sum(position**2))
+            )
+        )
+
+    def noise_n_eff_share(self, values: dict[str, float], sigma_u: float) -> float:
+        """n_eff/n of a residual of the white noise alone (:meth:`_noise_kernels`), by the
+        same integrated time as a fit's residual (:func:`fitting.integrated_time`): L
+        correlates it over ≈ 3.5 σ samples (σ its width), so a residual of filtered noise
+        is far from white and no sign of structure by itself."""
+        force, position = self._noise_kernels(values)
+        acov = sigma_u**2 * np.correlate(force, force, "full")
+        acov = acov + self.sigma_x**2 * np.correlate(position, position, "full")
+        rho = acov[acov.size // 2 :] / acov[acov.size // 2]
+        return 1.0 / integrated_time(rho)
 
     def _filtered_regressors(self) -> dict[str, np.ndarray]:
         v = self.v_hat
@@ -983,9 +1004,10 @@ def _inverse_dynamics_problem(
         y=inv.y,
         channel=np.zeros(inv.t.size, int),
         predict=inv.predict,
-        bias_fraction=exp.sensor.bias_fraction,
+        bias_fraction=0.0,  # the force sensor's bias: a constant force (bias_spec)
         drift_fraction=exp.sensor.drift_fraction,
         sigma=np.array([max(inv.residual_sigma(base, sigma_u), 1e-12 * force_range)]),
+        white_n_eff_share=inv.noise_n_eff_share(base, sigma_u),
         record_range=np.array([float(np.ptp(exp.runs[0].table["force_N"].to_numpy()))]),
         record_time=np.array([(float(np.mean(t)), float(np.ptp(t)))]),
         noise_above_band=True,
@@ -1137,6 +1159,27 @@ def _input_noise(
         return du, measurement.apply_chain(chain, problem.t, dy, problem.channel)
 
     return response
+
+
+def bias_spec(declared_N: float, bound_N: float) -> ParamSpec:
+    """The force sensor's bias of an inverse-dynamics record as the constant force P within
+    the declared accuracy ``bound_N`` of the declared P: refitted with the base values.
+
+    In inverse dynamics a force-sensor bias and a constant force are the same term, except
+    where the mechanism may stick: friction there is the measured force less the rest of
+    the law (set-valued), which takes the bias along as P, not as a bias added to the
+    prediction afterwards (the sticking samples then kept the bias and the sliding ones did
+    not, and a ``preload`` of the bias's size was named beside friction). The ``preload``
+    candidate is P beyond the sensor's accuracy.
+    """
+    return ParamSpec(
+        "preload_N",
+        declared_N - bound_N,
+        declared_N + bound_N,
+        max(0.1 * bound_N, 1e-12),
+        (declared_N - bound_N, declared_N + bound_N),
+        "the force sensor's declared bias (of the force record's range)",
+    )
 
 
 def timing_spec(dt: float) -> ParamSpec:
@@ -1338,6 +1381,9 @@ def with_values(exp: DrivenExperiment, **changes) -> DrivenExperiment:
 def corrected_system_doc(exp: DrivenExperiment, values: dict[str, float], summary: dict) -> dict:
     """``corrected_model.yaml`` of a driven experiment: the system block with sources."""
     fitted = set(summary["fitted"])
+    if exp.method == "inverse_dynamics" and "preload" not in (summary["named_effect"] or ""):
+        fitted.discard("preload_N")  # refitted as the sensor's bias (bias_spec), no force
+        values = {**values, "preload_N": exp.system["preload_N"]}
     system = {}
     for name in SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS:
         value = float(values[name])
@@ -1375,7 +1421,9 @@ def driven_case(exp: DrivenExperiment):
     effects = driven_effects(setup.scales)
     refit = refit_specs(exp, effects, setup.scales)
     if setup.method == "inverse_dynamics":
-        refit = (*refit, timing_spec(setup.inverse.dt))
+        force = exp.runs[0].table["force_N"].to_numpy()
+        bias = exp.sensor.bias_fraction * float(np.ptp(force))
+        refit = (*refit, bias_spec(problem.base["preload_N"], bias), timing_spec(setup.inverse.dt))
         problem.base[measurement.DELAY] = 0.0
     if setup.method == "output_error":
         refit = (
@@ -1469,6 +1517,9 @@ class DrivenHooks:
             "parameter_units": parameter_units(exp),
             "base_refit": {k: v for k, v in base_values.items() if k in exp.refit},
         }
+        if setup.method == "inverse_dynamics":  # the nuisances refitted with the base values
+            out["force_bias_N"] = base_values["preload_N"] - exp.system["preload_N"]
+            out["force_timing_s"] = base_values[measurement.DELAY]
         out["notes"] = list(setup.notes)
         if exp.validation is not None:
             table = exp.validation.table

@@ -64,6 +64,10 @@ class Problem:
     names, mask)`` (None: none) returns ``values`` with the fitted ``names`` that enter the
     prediction linearly solved by least squares on ``mask`` given the others; :func:`fit`
     applies it to every start, so such parameters reach their optimum from any start.
+    ``white_n_eff_share`` is the share n_eff/n a residual of the white noise alone has (1;
+    less where the comparison filters the record, as inverse dynamics does): a residual is
+    structured when it has far fewer effective samples than that
+    (:func:`panto_doe.discrepancy.search._seek_pairs`).
     """
 
     kind: str
@@ -84,6 +88,7 @@ class Problem:
     sensed_mass_kg: float | None = None
     acceleration: Callable[[dict[str, float]], np.ndarray] | None = None
     noise_above_band: bool = False
+    white_n_eff_share: float = 1.0
     linear_step: Callable[[dict[str, float], list[str], np.ndarray], dict[str, float]] | None = None
 
     def __post_init__(self) -> None:
@@ -141,14 +146,19 @@ def effective_sample_size(residual: np.ndarray) -> float:
         return float(n)
     f = np.fft.rfft(r, 2 * n)
     acov = np.fft.irfft(f * np.conj(f))[:n] / n
-    rho = acov / acov[0]
+    return float(n / integrated_time(acov / acov[0]))
+
+
+def integrated_time(rho: np.ndarray) -> float:
+    """τ_int (≥ 1) of an autocorrelation ``rho`` (lags 0, 1, …) by Geyer's initial positive
+    sequence: ``−1 + 2 Σ (ρ₂ₘ + ρ₂ₘ₊₁)`` over the pairs before the first non-positive one."""
     tau = -1.0
-    for m in range(n // 2):
+    for m in range(rho.size // 2):
         pair = rho[2 * m] + rho[2 * m + 1]
         if pair <= 0:
             break
         tau += 2.0 * pair
-    return float(n / max(tau, 1.0))
+    return float(max(tau, 1.0))
 
 
 @dataclass

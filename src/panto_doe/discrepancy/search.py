@@ -14,7 +14,9 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    residual (see 5) or a residual that is not white (fewer than half its samples
    effective) — a small second effect may hide in the sensor drift or in the first
    effect's estimate and leave no variance excess above the noise (friction's ±F step over
-   one loading cycle is 75 % a linear drift). On the rigs every pair of library effects is
+   one loading cycle is 75 % a linear drift). Where the comparison filters the record
+   (inverse dynamics), "white" is measured against the share the noise alone has through
+   that filter (``Problem.white_n_eff_share``). On the rigs every pair of library effects is
    fitted; on line tests, where an evaluation is a full-model run, forward selection: the
    best single with every other effect, and the pairs among the two best singles (three
    when the best closes less than 80 % of the gap). Pairs are
@@ -380,10 +382,12 @@ def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: 
 
 def _seek_pairs(problem: Problem, best: FitResult) -> bool:
     """Structure left by the best single: a resolvable systematic residual, or one that is
-    not white (τ_int > 2) even when its variance excess is below what the noise estimate
-    resolves."""
+    not white (τ_int > 2 × the noise's own, ``Problem.white_n_eff_share``: a filtered
+    comparison's noise is itself correlated) even when its variance excess is below what
+    the noise estimate resolves."""
     floor = noise_resolution(problem.y.size) * _noise(problem)
-    return systematic(problem, best) > floor or best.n_eff < STRUCTURED_NEFF_SHARE * best.n
+    white = STRUCTURED_NEFF_SHARE * problem.white_n_eff_share
+    return systematic(problem, best) > floor or best.n_eff < white * best.n
 
 
 def _is_physical(c: Candidate) -> bool:
