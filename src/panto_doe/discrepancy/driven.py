@@ -1449,9 +1449,12 @@ def driven_case(exp: DrivenExperiment):
         refit,
         fingerprint,
         {name: name for name in problem.base},
-        # output error: every evaluation is a simulation — pairs by forward selection (the
-        # best single with every other effect), as on line tests; inverse dynamics: all
-        all_pairs=setup.method != "output_error",
+        # pairs by forward selection (the best single with every other effect, and the
+        # pairs among the best singles), as on line tests: output error's evaluations are
+        # simulations; inverse dynamics refits every single's linear parameters jointly
+        # with the base values (linear_step), so a single is not left biased by a missing
+        # partner
+        all_pairs=False,
         hooks=DrivenHooks(exp, setup),
         plausible=mechanism_checks(
             exp.runs[0].table["time_s"].to_numpy(),
