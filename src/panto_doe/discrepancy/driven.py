@@ -38,8 +38,16 @@ measured force, both filtered by one zero-phase Gaussian filter L
 (:class:`InverseDynamics`): ``L u`` against ``m L(ẍ) + P + K L(x) + C L(ẋ) +
 L(non-linear terms)``, where L(ẋ) and L(ẍ) are the exact derivatives of the filtered
 position (the Gaussian's derivative kernels), so the comparison is exact for a linear model
-whatever the width. The width puts L's gain at one half at the motion's 99 % bandwidth
-(:func:`filter_width_samples`); the ends (8 widths) are trimmed. Coulomb friction is
+whatever the width. The width puts L's gain at one half at the wider of the force's and the
+motion's 99 % bandwidths (:func:`inverse_dynamics_width`: a zero-phase low-pass of the
+position before exact differentiation, and the same low-pass of the force, as parallel
+filtering in identification practice; the cut-off is stated in the notes); the ends (8
+widths) are trimmed. The white-noise levels of force and position are read from their
+spectra above their bands (:func:`noise_level`), where no systematic, velocity-correlated
+residual reaches. The parameters linear in the law (mass, K, C, P, k3, c2, and F through
+the sign of the velocity) are solved by a least-squares step from every start of every fit
+(:func:`linear_step`), jointly with the refitted base values and the sensor bias, so no
+base refit absorbs an effect before the effect is fitted. Coulomb friction is
 set-valued: where the velocity is within its noise of zero the mechanism may stick, and the
 model's friction force is the value in [−F, F] nearest the measured force. Robust when
 there is no restoring spring (a drive); it needs several samples per period of the motion
@@ -77,13 +85,14 @@ import numba
 import numpy as np
 import pandas as pd
 import yaml
+from scipy.fft import irfft, next_fast_len, rfft
 from scipy.ndimage import gaussian_filter1d
 
 from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
 from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field
-from panto_doe.discrepancy.fitting import Problem, fit, noise_std
+from panto_doe.discrepancy.fitting import Problem, fit, integrated_time, noise_std
 from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
 from panto_doe.errors import InputError
@@ -156,6 +165,8 @@ TRUNCATE = 8.0
 #: 0.25 and 0.5 on four records (two friction seeds and one control of the score table, and
 #: the drive of the tests): 0.25 named friction+preload on the drive, 0.5 all four right.
 VELOCITY_WIDTH_SHARE = 0.5
+#: σ dt f of a Gaussian whose gain at f is one half: exp(−(2π f σ dt)²/2) = ½.
+HALF_GAIN_SIGMA_S = float(np.sqrt(2 * np.log(2)) / (2 * np.pi))
 #: Narrowest width of the filter L [samples].
 MIN_WIDTH_SAMPLES = 1.5
 #: Output error: friction regularisation velocity as a share of the velocity range (the
@@ -180,6 +191,15 @@ MIN_NOISE_ORDINATES = 32
 #: Seed of the force-noise realisation whose response the plausibility check allows
 #: (fixed: a record's verdict does not depend on the run).
 INPUT_NOISE_SEED = 0
+#: Parameters whose filtered regressor enters the inverse-dynamics force linearly.
+LINEAR_NAMES = (
+    "mass_kg",
+    "stiffness_N_per_m",
+    "viscous_damping_Ns_per_m",
+    "progressive_stiffness_N_per_m3",
+    "quadratic_damping_Ns2_per_m2",
+    "friction_N",
+)
 
 
 @dataclass(frozen=True)
@@ -480,7 +500,38 @@ def filter_width_samples(x: np.ndarray, dt: float) -> float:
     at least :data:`MIN_WIDTH_SAMPLES` (a narrower sampled kernel is no longer a good
     quadrature of its derivatives)."""
     f99 = 1.0 / (samples_per_period(x, dt) * dt)
-    return float(max(np.sqrt(2 * np.log(2)) / (2 * np.pi * f99 * dt), MIN_WIDTH_SAMPLES))
+    return float(max(HALF_GAIN_SIGMA_S / (f99 * dt), MIN_WIDTH_SAMPLES))
+
+
+def inverse_dynamics_width(u: np.ndarray, x: np.ndarray, dt: float) -> tuple[float, float]:
+    """Width σ (samples) of L for ``method: inverse_dynamics`` and its half-gain frequency
+    [Hz]: the gain is one half at the wider of the force's and the motion's 99 % bandwidths
+    (:func:`bandwidth_Hz`), σ dt = 0.187/f.
+
+    Inverse dynamics compares forces, so L must pass the band the force carries: on a
+    positioning axis the position's power lies in its slow travel (1.2 Hz on the tests'
+    axis) while friction reversals and the controller put the force's up to ten times
+    higher (14.5 Hz); a filter at the position's band made the sign term of friction look
+    like viscous damping and mass (the base refit took it: viscous damping × 2) and left
+    some 35 effective samples in 22 500. Identification practice filters the position
+    zero-phase well above the dynamics' band before differentiating and filters the force
+    and the regressors alike (parallel filtering); L is that low-pass, differentiated
+    exactly (its derivative kernels are the limit of central differences of the filtered
+    position)."""
+    f = max(bandwidth_Hz(u, dt), bandwidth_Hz(x, dt), 1e-12)
+    width = max(HALF_GAIN_SIGMA_S / (f * dt), MIN_WIDTH_SAMPLES)
+    return float(width), float(HALF_GAIN_SIGMA_S / (width * dt))
+
+
+def noise_level(s: np.ndarray, dt: float) -> tuple[float, str]:
+    """White-noise level of a channel and how it was estimated: from the spectrum above the
+    channel's band (:func:`noise_std_above_band`, which no in-band — e.g. velocity-
+    correlated — systematic content reaches), else from fourth differences
+    (:func:`fitting.noise_std`) when too little spectrum lies above the band."""
+    above = noise_std_above_band(s, dt)
+    if above is not None and above > 0.0:
+        return above, "periodogram above the channel's 99 % bandwidth"
+    return noise_std(s), "fourth differences (too little spectrum above the band)"
 
 
 def gaussian(signal: np.ndarray, width: float, dt: float, order: int = 0) -> np.ndarray:
@@ -521,7 +572,9 @@ class InverseDynamics:
     law (m L(ẍ) + f(x, v̂)).
     """
 
-    def __init__(self, t, u, x, dt, width: float | None = None):
+    def __init__(
+        self, t, u, x, dt, width: float | None = None, sigma_x: float | None = None
+    ) -> None:
         self.dt = dt
         self.width = filter_width_samples(x, dt) if width is None else width
         e = edge_samples(self.width)
@@ -530,73 +583,108 @@ class InverseDynamics:
         self.u, self.x = u, x
         self.Lu = gaussian(u, self.width, dt)
         self.Lx, self.Lv, self.La = (gaussian(x, self.width, dt, k) for k in (0, 1, 2))
-        self.sigma_x = noise_std(x)
+        self.sigma_x = noise_std(x) if sigma_x is None else sigma_x
         narrow = max(VELOCITY_WIDTH_SHARE * self.width, MIN_WIDTH_SAMPLES)
         self.v_hat = gaussian(x, narrow, dt, 1)
         self.v_stick = 3.0 * self.sigma_x * gaussian_gain(narrow, 1, dt)
         self.stuck = np.abs(self.v_hat) < self.v_stick
         self.smoothing = 1e-3 * max(float(np.ptp(x)), 1e-12)
+        radius = int(TRUNCATE * self.width + 0.5)  # scipy.ndimage's kernel radius
+        impulse = np.zeros(2 * radius + 1)
+        impulse[radius] = 1.0
+        kernel = gaussian_filter1d(impulse, self.width, truncate=TRUNCATE, mode="constant")
+        self._fft_size = next_fast_len(len(t) + kernel.size - 1, real=True)
+        self._kernel_spectrum = rfft(kernel, self._fft_size)
+        # the full convolution's sample j + radius is the filtered sample j
+        self._valid = slice(e + radius, len(t) - e + radius)
+        self._regressors = self._filtered_regressors()
+
+    def filtered_kept(self, s: np.ndarray) -> np.ndarray:
+        """(L s) on the kept samples: L's kernel applied by FFT convolution (its spectrum
+        computed once) where it lies inside the record — the same values as
+        :func:`gaussian` there (no edge mode enters), at a cost independent of the width."""
+        spectrum = rfft(s, self._fft_size) * self._kernel_spectrum
+        return irfft(spectrum, self._fft_size)[self._valid]
 
     @property
     def y(self) -> np.ndarray:
         return self.Lu[self.keep]
 
     def predict(self, values: dict[str, float]) -> np.ndarray:
-        linear = (
-            values["mass_kg"] * self.La
-            + values["preload_N"]
-            + values["stiffness_N_per_m"] * self.Lx
-            + values["viscous_damping_Ns_per_m"] * self.Lv
-        )
-        raw = np.zeros_like(self.x)
-        nonlinear = (
-            values["end_stop_stiffness_N_per_m"] != 0.0
-            or values["progressive_stiffness_N_per_m3"] != 0.0
-            or values["quadratic_damping_Ns2_per_m2"] != 0.0
-        )
-        if nonlinear:
-            raw += smooth_force(values, self.x, self.v_hat, self.smoothing) - (
+        """The filtered force of the law: a combination of the filtered regressors
+        (:meth:`regressors`) plus, filtered, the end stop's part and friction's set-valued
+        part on the samples where the mechanism may stick."""
+        reg = self._regressors
+        out = values["preload_N"] + sum(values[name] * reg[name] for name in LINEAR_NAMES)
+        raw = None
+        if values["end_stop_stiffness_N_per_m"] != 0.0:
+            law = values | {"progressive_stiffness_N_per_m3": 0.0}
+            law |= {"quadratic_damping_Ns2_per_m2": 0.0}
+            raw = smooth_force(law, self.x, self.v_hat, self.smoothing) - (
                 values["preload_N"]
                 + values["stiffness_N_per_m"] * self.x
                 + values["viscous_damping_Ns_per_m"] * self.v_hat
             )
         f = values["friction_N"]
-        if f != 0.0:
-            rest = values["mass_kg"] * self.La + smooth_force(
-                values, self.x, self.v_hat, self.smoothing
-            )
-            raw += np.where(self.stuck, np.clip(self.u - rest, -f, f), f * np.sign(self.v_hat))
-        if nonlinear or f != 0.0:
-            linear = linear + gaussian(raw, self.width, self.dt)
-        return linear[self.keep]
+        if f != 0.0 and self.stuck.any():
+            stuck = self.stuck
+            law = smooth_force(values, self.x[stuck], self.v_hat[stuck], self.smoothing)
+            rest = values["mass_kg"] * self.La[stuck] + law
+            raw = np.zeros_like(self.x) if raw is None else raw
+            raw[stuck] += np.clip(self.u[stuck] - rest, -f, f) - f * np.sign(self.v_hat[stuck])
+        return out if raw is None else out + self.filtered_kept(raw)
 
-    def residual_sigma(self, values: dict[str, float], sigma_u: float) -> float:
-        """Noise of L u − model: white noise of u through L, of x through the model's
-        linear kernel m L″ + C L′ + K L (one kernel: its parts are correlated)."""
+    def _noise_kernels(self, values: dict[str, float]) -> tuple[np.ndarray, np.ndarray]:
+        """Impulse responses of L u − model to the force's and to the position's noise: L,
+        and the model's linear kernel m L″ + C L′ + K L (one kernel: its parts are
+        correlated)."""
         n = 2 * edge_samples(self.width) + 1
         impulse = np.zeros(2 * n)
         impulse[n] = 1.0
-        kernel = (
+        position = (
             values["mass_kg"] * gaussian(impulse, self.width, self.dt, 2)
             + values["viscous_damping_Ns_per_m"] * gaussian(impulse, self.width, self.dt, 1)
             + values["stiffness_N_per_m"] * gaussian(impulse, self.width, self.dt, 0)
         )
-        g0 = gaussian_gain(self.width, 0, self.dt)
-        return float(np.hypot(g0 * sigma_u, self.sigma_x * np.sqrt(np.sum(kernel**2))))
+        return gaussian(impulse, self.width, self.dt, 0), position
 
-    def regressors(self) -> dict[str, np.ndarray]:
-        """Filtered regressors of the parameters linear in the law (equation error)."""
-        L = lambda s: gaussian(s, self.width, self.dt)[self.keep]  # noqa: E731
+    def residual_sigma(self, values: dict[str, float], sigma_u: float) -> float:
+        """Noise of L u − model: white noise of u through L, of x through the model's
+        linear kernel (:meth:`_noise_kernels`)."""
+        force, position = self._noise_kernels(values)
+        return float(
+            np.hypot(
+                sigma_u * np.sqrt(np.sum(force**2)), self.sigma_x * np.sqrt(np.sum(position**2))
+            )
+        )
+
+    def noise_n_eff_share(self, values: dict[str, float], sigma_u: float) -> float:
+        """n_eff/n of a residual of the white noise alone (:meth:`_noise_kernels`), by the
+        same integrated time as a fit's residual (:func:`fitting.integrated_time`): L
+        correlates it over ≈ 3.5 σ samples (σ its width), so a residual of filtered noise
+        is far from white and no sign of structure by itself."""
+        force, position = self._noise_kernels(values)
+        acov = sigma_u**2 * np.correlate(force, force, "full")
+        acov = acov + self.sigma_x**2 * np.correlate(position, position, "full")
+        rho = acov[acov.size // 2 :] / acov[acov.size // 2]
+        return 1.0 / integrated_time(rho)
+
+    def _filtered_regressors(self) -> dict[str, np.ndarray]:
         v = self.v_hat
         return {
             "mass_kg": self.La[self.keep],
             "stiffness_N_per_m": self.Lx[self.keep],
             "viscous_damping_Ns_per_m": self.Lv[self.keep],
             "preload_N": np.ones(self.t.size),
-            "progressive_stiffness_N_per_m3": L(self.x**3),
-            "quadratic_damping_Ns2_per_m2": L(v * np.abs(v)),
-            "friction_N": L(np.sign(v)),
+            "progressive_stiffness_N_per_m3": self.filtered_kept(self.x**3),
+            "quadratic_damping_Ns2_per_m2": self.filtered_kept(v * np.abs(v)),
+            "friction_N": self.filtered_kept(np.sign(v)),
         }
+
+    def regressors(self) -> dict[str, np.ndarray]:
+        """Filtered regressors of the parameters linear in the law (equation error), on the
+        kept samples; friction's is L(sign v̂) (sliding everywhere)."""
+        return self._regressors
 
 
 def bandwidth_Hz(x: np.ndarray, dt: float) -> float:
@@ -843,6 +931,8 @@ class DrivenSetup:
     v_reg: float
     v_stick: float
     notes: list[str]
+    #: the record's filtered derivatives and regressors (:class:`InverseDynamics`)
+    inverse: InverseDynamics | None = None
 
 
 def _record_arrays(table: pd.DataFrame):
@@ -901,12 +991,85 @@ def input_interpolation(exp: DrivenExperiment, u: np.ndarray, dt: float) -> tupl
     )
 
 
+def _inverse_dynamics_problem(
+    exp: DrivenExperiment, inv: InverseDynamics, base: dict, sigma_u: float, force_range: float
+) -> Problem:
+    """The inverse-dynamics problem: L u against the model's force, with the exact
+    least-squares step of the parameters linear in the law (:func:`linear_step`)."""
+    t = exp.runs[0].table["time_s"].to_numpy()
+    problem = Problem(
+        kind=KIND,
+        base=base,
+        t=inv.t,
+        y=inv.y,
+        channel=np.zeros(inv.t.size, int),
+        predict=inv.predict,
+        bias_fraction=0.0,  # the force sensor's bias: a constant force (bias_spec)
+        drift_fraction=exp.sensor.drift_fraction,
+        sigma=np.array([max(inv.residual_sigma(base, sigma_u), 1e-12 * force_range)]),
+        white_n_eff_share=inv.noise_n_eff_share(base, sigma_u),
+        record_range=np.array([float(np.ptp(exp.runs[0].table["force_N"].to_numpy()))]),
+        record_time=np.array([(float(np.mean(t)), float(np.ptp(t)))]),
+        noise_above_band=True,
+    )
+    regressors = inv.regressors()
+    problem.linear_step = lambda values, names, mask: linear_step(
+        problem, regressors, values, names, mask
+    )
+    return problem
+
+
+def linear_step(
+    problem: Problem,
+    regressors: dict[str, np.ndarray],
+    values: dict[str, float],
+    names: list[str],
+    mask: np.ndarray,
+) -> dict[str, float]:
+    """``values`` with the fitted names that enter the law linearly (mass, K, C, P, k3, c2,
+    and F through sign(v̂)) replaced by their least-squares estimate given the others, the
+    sensor's bias and drift solved with them (``Problem.linear_step``).
+
+    Inverse dynamics is linear in these parameters (the measurement chain is linear too, so
+    its current state is applied to each regressor): one step reaches their optimum from any
+    start — a friction fit cannot stay at F = 0 because a finite-difference step there does
+    not see the sign term. Not exact only on the samples where the mechanism may stick
+    (friction set-valued, :class:`InverseDynamics`), which the descent that follows refines.
+    """
+    free = [n for n in names if n in regressors]
+    if not free:
+        return values
+    _own, chain = measurement.split({**problem.base, **values})
+    fixed = {**values, **{n: 0.0 for n in free}}
+    target = (problem.y - problem.output(fixed))[mask]
+    cols = [
+        measurement.apply_chain(chain, problem.t, regressors[n], problem.channel)[mask]
+        for n in free
+    ]
+    tau = (problem.t - problem.record_time[0][0]) / max(float(problem.record_time[0][1]), 1e-12)
+    sensor = [np.ones(tau.size)] if problem.bias_fraction > 0 else []
+    sensor += [tau] if problem.drift_fraction > 0 else []
+    cols += [c[mask] for c in sensor]
+    coef = np.linalg.lstsq(np.column_stack(cols), target, rcond=None)[0]
+    return {**values, **dict(zip(free, coef[: len(free)].tolist(), strict=True))}
+
+
 def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     """Fitting problem of a driven record by the experiment's method."""
     t, u, x, dt = _record_arrays(exp.runs[0].table)
-    inv = InverseDynamics(t, u, x, dt)
-    scales = _scales(u, x, inv.Lv, inv.La)
     notes = []
+    if exp.method == "inverse_dynamics":
+        width, cutoff = inverse_dynamics_width(u, x, dt)
+        (sigma_u, how_u), (sigma_x, how_x) = noise_level(u, dt), noise_level(x, dt)
+        inv = InverseDynamics(t, u, x, dt, width=width, sigma_x=sigma_x)
+        notes.append(
+            f"differentiator: zero-phase Gaussian low-pass, gain 1/2 at {cutoff:.3g} Hz (the "
+            "wider of the force's and the motion's 99 % bandwidths), differentiated exactly; "
+            f"white-noise levels: force {sigma_u:.3g} ({how_u}), position {sigma_x:.3g} ({how_x})"
+        )
+    else:
+        inv = InverseDynamics(t, u, x, dt)
+    scales = _scales(u, x, inv.Lv, inv.La)
     spp = samples_per_period(x, dt)
     if exp.method == "inverse_dynamics" and spp < MIN_SAMPLES_PER_PERIOD:
         notes.append(
@@ -915,7 +1078,7 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
             "little of the motion's band and the non-linear terms are evaluated on a rough "
             "velocity — method: output_error avoids differentiating"
         )
-    if spp < MIN_SAMPLES_PER_PERIOD:
+    if exp.method == "output_error" and spp < MIN_SAMPLES_PER_PERIOD:
         notes.append(
             "the white-noise level is estimated from fourth differences, which at "
             f"{spp:.1f} samples per period also see the signal: it is an upper bound, and the "
@@ -933,22 +1096,10 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
         v_reg=V_REG_SHARE * scales["velocity"],
         v_stick=inv.v_stick,
         notes=notes,
+        inverse=inv,
     )
     if exp.method == "inverse_dynamics":
-        problem = Problem(
-            kind=KIND,
-            base=base,
-            t=inv.t,
-            y=inv.y,
-            channel=np.zeros(inv.t.size, int),
-            predict=inv.predict,
-            bias_fraction=exp.sensor.bias_fraction,
-            drift_fraction=exp.sensor.drift_fraction,
-            sigma=np.array([max(inv.residual_sigma(base, noise_std(u)), 1e-12 * scales["force"])]),
-            record_range=np.array([float(np.ptp(u))]),
-            record_time=np.array([(float(np.mean(t)), float(np.ptp(t)))]),
-        )
-        return problem, setup
+        return _inverse_dynamics_problem(exp, inv, base, sigma_u, scales["force"]), setup
     setup.substeps = _substeps(exp, scales, dt)
     tau = (t - t.mean()) / max(float(np.ptp(t)), 1e-12)
     span = (scales["x_min"], scales["x_max"])
@@ -1010,6 +1161,53 @@ def _input_noise(
     return response
 
 
+def bias_spec(declared_N: float, bound_N: float) -> ParamSpec:
+    """The force sensor's bias of an inverse-dynamics record as the constant force P within
+    the declared accuracy ``bound_N`` of the declared P: refitted with the base values.
+
+    In inverse dynamics a force-sensor bias and a constant force are the same term, except
+    where the mechanism may stick: friction there is the measured force less the rest of
+    the law (set-valued), which takes the bias along as P, not as a bias added to the
+    prediction afterwards (the sticking samples then kept the bias and the sliding ones did
+    not, and a ``preload`` of the bias's size was named beside friction). The ``preload``
+    candidate is P beyond the sensor's accuracy.
+    """
+    return ParamSpec(
+        "preload_N",
+        declared_N - bound_N,
+        declared_N + bound_N,
+        max(0.1 * bound_N, 1e-12),
+        (declared_N - bound_N, declared_N + bound_N),
+        "the force sensor's declared bias (of the force record's range)",
+    )
+
+
+def timing_spec(dt: float) -> ParamSpec:
+    """The force channel's timing against the position's, within one sampling interval
+    ``dt``: a nuisance every inverse-dynamics model refits (as the sensor's bias), not an
+    effect.
+
+    A sampled record aligns its channels only to within one interval: a force that is a
+    digital drive's command acts over the interval after its sample (zero-order hold: on
+    average dt/2 later than its time stamp), a multiplexed acquisition reads its channels up
+    to dt apart, and a sample may stand for an instant or for its interval's mean. Inverse
+    dynamics compares the force with the position's second derivative sample by sample, so
+    such a skew leaves a residual proportional to the force's rate that a long, quiet record
+    resolves: half a millisecond at 1 kHz was ΔBIC −314 on a frictionless axis, named as a
+    ``sensor_delay`` although nothing was missing (``tests/discrepancy/
+    test_positioning_axis.py``). Delays beyond one interval remain the ``sensor_delay``
+    candidate's.
+    """
+    return ParamSpec(
+        measurement.DELAY,
+        -dt,
+        dt,
+        0.1 * dt,
+        (-dt, dt),
+        "the record's sampling: channels aligned to within one sampling interval",
+    )
+
+
 def sensor_specs(exp: DrivenExperiment, scales) -> tuple[ParamSpec, ...]:
     """Output error: the force sensor's bias and drift as bounded input parameters."""
     out = []
@@ -1050,12 +1248,10 @@ def initial_state_specs(base: dict[str, float], scales) -> tuple[ParamSpec, ...]
 
 
 # --------------------------------------------------------------------------- seeds
-def _linear_estimate(exp: DrivenExperiment, names: list[str], problem_values: dict) -> dict:
+def _linear_estimate(inv: InverseDynamics, names: list[str], problem_values: dict) -> dict:
     """Equation-error least squares of the parameters linear in the law (mass, K, C, P, k3,
-    c2, F with the sign of ẋ) from the filtered record (:class:`InverseDynamics`): the
-    classic start of an output-error fit. Other names (S, K_B) keep their values."""
-    t, u, x, dt = _record_arrays(exp.runs[0].table)
-    inv = InverseDynamics(t, u, x, dt)
+    c2, F with the sign of ẋ) from the filtered record ``inv``: the classic start of an
+    output-error fit. Other names (S, K_B) keep their values."""
     regressors = inv.regressors()
     free = [n for n in names if n in regressors]
     if not free:
@@ -1066,14 +1262,14 @@ def _linear_estimate(exp: DrivenExperiment, names: list[str], problem_values: di
     return dict(zip(free, coef.tolist(), strict=True))
 
 
-def driven_seeds(exp: DrivenExperiment, problem: Problem, scales, refit):
+def driven_seeds(inv: InverseDynamics, problem: Problem, scales, refit):
     """Start values per effect: the equation-error estimate of the effect's (and refits')
     linear parameters, the base values, and fixed starts across the range."""
     refit_names = [p.name for p in refit]
     seeds: dict[str, list[dict[str, float]]] = {}
     for eff in driven_effects(scales):
         own = list(eff.names)
-        lin = _linear_estimate(exp, own + refit_names, problem.base)
+        lin = _linear_estimate(inv, own + refit_names, problem.base)
         starts = [lin] if lin else []
         if eff.name == "end_stop":
             for s in np.linspace(scales["x_min"], scales["x_max"], 8)[1:-1]:
@@ -1094,10 +1290,10 @@ def driven_seeds(exp: DrivenExperiment, problem: Problem, scales, refit):
     return lambda eff: seeds.get(eff.name, [])
 
 
-def null_start(exp: DrivenExperiment, problem: Problem, refit) -> dict[str, float]:
+def null_start(inv: InverseDynamics, problem: Problem, refit) -> dict[str, float]:
     """Start of the base-model fit: declared values or their equation-error estimate."""
     names = [p.name for p in refit if p.name in SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS]
-    lin = _linear_estimate(exp, names, problem.base)
+    lin = _linear_estimate(inv, names, problem.base)
     declared = {p.name: problem.base[p.name] for p in refit}
     if not lin:
         return declared
@@ -1185,6 +1381,9 @@ def with_values(exp: DrivenExperiment, **changes) -> DrivenExperiment:
 def corrected_system_doc(exp: DrivenExperiment, values: dict[str, float], summary: dict) -> dict:
     """``corrected_model.yaml`` of a driven experiment: the system block with sources."""
     fitted = set(summary["fitted"])
+    if exp.method == "inverse_dynamics" and "preload" not in (summary["named_effect"] or ""):
+        fitted.discard("preload_N")  # refitted as the sensor's bias (bias_spec), no force
+        values = {**values, "preload_N": exp.system["preload_N"]}
     system = {}
     for name in SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS:
         value = float(values[name])
@@ -1221,14 +1420,19 @@ def driven_case(exp: DrivenExperiment):
     problem, setup = driven_problem(exp)
     effects = driven_effects(setup.scales)
     refit = refit_specs(exp, effects, setup.scales)
+    if setup.method == "inverse_dynamics":
+        force = exp.runs[0].table["force_N"].to_numpy()
+        bias = exp.sensor.bias_fraction * float(np.ptp(force))
+        refit = (*refit, bias_spec(problem.base["preload_N"], bias), timing_spec(setup.inverse.dt))
+        problem.base[measurement.DELAY] = 0.0
     if setup.method == "output_error":
         refit = (
             refit
             + sensor_specs(exp, setup.scales)
             + initial_state_specs(problem.base, setup.scales)
         )
-    problem.base.update(null_start(exp, problem, refit))
-    seeds = driven_seeds(exp, problem, setup.scales, refit)
+    problem.base.update(null_start(setup.inverse, problem, refit))
+    seeds = driven_seeds(setup.inverse, problem, setup.scales, refit)
     fingerprint = {
         "method": setup.method,
         "filter_width_samples": setup.window,
@@ -1245,9 +1449,12 @@ def driven_case(exp: DrivenExperiment):
         refit,
         fingerprint,
         {name: name for name in problem.base},
-        # output error: every evaluation is a simulation — pairs by forward selection (the
-        # best single with every other effect), as on line tests; inverse dynamics: all
-        all_pairs=setup.method != "output_error",
+        # pairs by forward selection (the best single with every other effect, and the
+        # pairs among the best singles), as on line tests: output error's evaluations are
+        # simulations; inverse dynamics refits every single's linear parameters jointly
+        # with the base values (linear_step), so a single is not left biased by a missing
+        # partner
+        all_pairs=False,
         hooks=DrivenHooks(exp, setup),
         plausible=mechanism_checks(
             exp.runs[0].table["time_s"].to_numpy(),
@@ -1299,8 +1506,9 @@ class DrivenHooks:
             "method": setup.method,
             "method_reason": why,
             "differentiator": (
-                f"Gaussian filter L of width {setup.window:.3g} samples (zero phase, truncated "
-                f"at {TRUNCATE:g} widths) and its exact first and second derivatives; the "
+                f"Gaussian filter L of width {setup.window:.3g} samples (zero phase, gain 1/2 "
+                f"at {HALF_GAIN_SIGMA_S / (setup.window * setup.inverse.dt):.3g} Hz, truncated at "
+                f"{TRUNCATE:g} widths) and its exact first and second derivatives; the "
                 "measured force filtered by the same L"
             ),
             "substeps": setup.substeps if setup.method == "output_error" else None,
@@ -1312,6 +1520,9 @@ class DrivenHooks:
             "parameter_units": parameter_units(exp),
             "base_refit": {k: v for k, v in base_values.items() if k in exp.refit},
         }
+        if setup.method == "inverse_dynamics":  # the nuisances refitted with the base values
+            out["force_bias_N"] = base_values["preload_N"] - exp.system["preload_N"]
+            out["force_timing_s"] = base_values[measurement.DELAY]
         out["notes"] = list(setup.notes)
         if exp.validation is not None:
             table = exp.validation.table

@@ -57,6 +57,17 @@ class Problem:
     ``sensed_mass_kg`` (None: no such sensor) is the mass a force record's sensor carries,
     and ``acceleration(values)`` the model's acceleration of it at every sample: the inputs
     of the ``sensor_inertia`` effect (:mod:`.measurement`; line tests).
+    ``noise_above_band`` is True when ``sigma`` was estimated from the spectrum above the
+    record's band, which no in-band systematic residual reaches (driven inverse dynamics):
+    a systematic part above the resolution of that estimate is then a misfit, not coloured
+    noise (:func:`panto_doe.discrepancy.search._structured_gap`). ``linear_step(values,
+    names, mask)`` (None: none) returns ``values`` with the fitted ``names`` that enter the
+    prediction linearly solved by least squares on ``mask`` given the others; :func:`fit`
+    applies it to every start, so such parameters reach their optimum from any start.
+    ``white_n_eff_share`` is the share n_eff/n a residual of the white noise alone has (1;
+    less where the comparison filters the record, as inverse dynamics does): a residual is
+    structured when it has far fewer effective samples than that
+    (:func:`panto_doe.discrepancy.search._seek_pairs`).
     """
 
     kind: str
@@ -76,6 +87,9 @@ class Problem:
     input_noise: Callable[[dict[str, float]], tuple[np.ndarray, np.ndarray]] | None = None
     sensed_mass_kg: float | None = None
     acceleration: Callable[[dict[str, float]], np.ndarray] | None = None
+    noise_above_band: bool = False
+    white_n_eff_share: float = 1.0
+    linear_step: Callable[[dict[str, float], list[str], np.ndarray], dict[str, float]] | None = None
 
     def __post_init__(self) -> None:
         if self.block is None:
@@ -95,6 +109,7 @@ class Problem:
             t_of = [self.t[self.channel == c] for c in np.unique(self.channel)]
             self.record_time = np.array([(np.mean(tc), np.ptp(tc)) for tc in t_of])
         self._last: tuple[tuple, np.ndarray] | None = None
+        self._layout: tuple[np.ndarray, list[tuple]] | None = None
 
     def output(self, values: dict[str, float]) -> np.ndarray:
         """The record the model predicts: ``predict`` of the base values updated by
@@ -131,14 +146,19 @@ def effective_sample_size(residual: np.ndarray) -> float:
         return float(n)
     f = np.fft.rfft(r, 2 * n)
     acov = np.fft.irfft(f * np.conj(f))[:n] / n
-    rho = acov / acov[0]
+    return float(n / integrated_time(acov / acov[0]))
+
+
+def integrated_time(rho: np.ndarray) -> float:
+    """τ_int (≥ 1) of an autocorrelation ``rho`` (lags 0, 1, …) by Geyer's initial positive
+    sequence: ``−1 + 2 Σ (ρ₂ₘ + ρ₂ₘ₊₁)`` over the pairs before the first non-positive one."""
     tau = -1.0
-    for m in range(n // 2):
+    for m in range(rho.size // 2):
         pair = rho[2 * m] + rho[2 * m + 1]
         if pair <= 0:
             break
         tau += 2.0 * pair
-    return float(n / max(tau, 1.0))
+    return float(max(tau, 1.0))
 
 
 @dataclass
@@ -166,6 +186,9 @@ def _box_lsq(a: np.ndarray, r: np.ndarray, bound: np.ndarray) -> np.ndarray:
     The unconstrained solution when it is inside the box; otherwise the optimum lies on an
     edge: each coefficient fixed at each bound, the other solved and clipped.
     """
+    if bound[1] == 0.0:  # no drift allowed: the edge c₁ = 0, c₀ solved and clipped
+        c0 = np.clip(a[:, 0] @ r / max(a[:, 0] @ a[:, 0], 1e-300), -bound[0], bound[0])
+        return np.array([c0, 0.0])
     coef = np.linalg.lstsq(a, r, rcond=None)[0]
     if np.all(np.abs(coef) <= bound):
         return coef
@@ -183,23 +206,33 @@ def _box_lsq(a: np.ndarray, r: np.ndarray, bound: np.ndarray) -> np.ndarray:
     return best
 
 
+def _layout(problem: Problem, mask: np.ndarray) -> list[tuple]:
+    """Per channel: its masked and all sample indices, the bias–drift columns on the masked
+    ones, the scaled time of all, the sensor bounds — kept for the last ``mask`` object
+    (every evaluation of one fit uses the same mask)."""
+    if problem._layout is not None and problem._layout[0] is mask:
+        return problem._layout[1]
+    out = []
+    for i, c in enumerate(np.unique(problem.channel)):
+        idx = np.flatnonzero((problem.channel == c) & mask)
+        all_idx = np.flatnonzero(problem.channel == c)
+        centre, span = problem.record_time[i][0], max(float(problem.record_time[i][1]), 1e-12)
+        a = np.column_stack([np.ones(idx.size), (problem.t[idx] - centre) / span])
+        rng = max(float(problem.record_range[i]), 1e-12)
+        bound = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
+        out.append((int(c), idx, all_idx, a, (problem.t[all_idx] - centre) / span, bound))
+    problem._layout = (mask, out)
+    return out
+
+
 def _project(problem: Problem, r: np.ndarray, mask: np.ndarray):
     """Remove bias and drift per channel within the sensor bounds; residual and estimates."""
     out = np.empty_like(r)
     estimates = {}
-    for i, c in enumerate(np.unique(problem.channel)):
-        idx = np.flatnonzero((problem.channel == c) & mask)
-        all_idx = np.flatnonzero(problem.channel == c)
-        t_c = problem.t[all_idx]
-        centre, span = problem.record_time[i][0], max(float(problem.record_time[i][1]), 1e-12)
-        tau = (problem.t[idx] - centre) / span
-        a = np.column_stack([np.ones(idx.size), tau])
-        rng = max(float(problem.record_range[i]), 1e-12)
-        bound = np.array([problem.bias_fraction * rng, problem.drift_fraction * rng])
+    for c, idx, all_idx, a, tau_all, bound in _layout(problem, mask):
         coef = _box_lsq(a, r[idx], bound)
-        tau_all = (t_c - centre) / span
         out[all_idx] = r[all_idx] - coef[0] - coef[1] * tau_all
-        estimates[int(c)] = (float(coef[0]), float(coef[1]))
+        estimates[c] = (float(coef[0]), float(coef[1]))
     return out, estimates
 
 
@@ -278,6 +311,8 @@ def fit(
         )
 
     inner_lo, inner_hi = lo + 1e-6 * (hi - lo), hi - 1e-6 * (hi - lo)
+    if problem.linear_step is not None:  # the parameters linear in the model, solved exactly
+        starts = [problem.linear_step(dict(st), names, mask) for st in starts]
     u_starts = [
         np.clip(np.array([st[n] for n in names]) / scale, inner_lo, inner_hi) for st in starts
     ]

@@ -14,7 +14,9 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    residual (see 5) or a residual that is not white (fewer than half its samples
    effective) — a small second effect may hide in the sensor drift or in the first
    effect's estimate and leave no variance excess above the noise (friction's ±F step over
-   one loading cycle is 75 % a linear drift). On the rigs every pair of library effects is
+   one loading cycle is 75 % a linear drift). Where the comparison filters the record
+   (inverse dynamics), "white" is measured against the share the noise alone has through
+   that filter (``Problem.white_n_eff_share``). On the rigs every pair of library effects is
    fitted; on line tests, where an evaluation is a full-model run, forward selection: the
    best single with every other effect, and the pairs among the two best singles (three
    when the best closes less than 80 % of the gap). Pairs are
@@ -35,7 +37,10 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    candidate closes ≥ 80 % of it (the plain share) and beats every
    candidate of other effects by ΔBIC ≤ −10: its ΔBIC then rests on differences the noise
    estimate cannot tell from noise, and only a signature specific to one effect says which
-   (:func:`_unresolved_gap_objection`).
+   (:func:`_unresolved_gap_objection`). A gap of 0 (the base model's residual no larger
+   than the white-noise level) has no share to close: ``nothing_missing``, whatever ΔBIC
+   says: the share closed would be 0/0, and a candidate fitting what the noise estimate
+   calls noise is no missing effect.
 6. Never "nothing missing" for a residual far above the noise: when no candidate pays (or
    the best fails the held-back check) but the base model's systematic residual is above
    the resolution of the noise estimate and not white at the record's dominant frequency,
@@ -377,10 +382,12 @@ def _unresolved_gap_objection(best: Candidate, ranked: list[Candidate], closed: 
 
 def _seek_pairs(problem: Problem, best: FitResult) -> bool:
     """Structure left by the best single: a resolvable systematic residual, or one that is
-    not white (τ_int > 2) even when its variance excess is below what the noise estimate
-    resolves."""
+    not white (τ_int > 2 × the noise's own, ``Problem.white_n_eff_share``: a filtered
+    comparison's noise is itself correlated) even when its variance excess is below what
+    the noise estimate resolves."""
     floor = noise_resolution(problem.y.size) * _noise(problem)
-    return systematic(problem, best) > floor or best.n_eff < STRUCTURED_NEFF_SHARE * best.n
+    white = STRUCTURED_NEFF_SHARE * problem.white_n_eff_share
+    return systematic(problem, best) > floor or best.n_eff < white * best.n
 
 
 def _is_physical(c: Candidate) -> bool:
@@ -481,6 +488,12 @@ def _structured_gap(problem: Problem, null: FitResult) -> str:
     first = problem.channel == problem.channel[0]
     if before <= floor:
         return ""
+    if problem.noise_above_band:  # no in-band residual entered the noise estimate
+        return (
+            f"not nothing_missing: the base model's residual has a systematic part of "
+            f"{before / noise:.1f} × the white-noise level estimated above the record's band "
+            f"(resolution {floor / noise:.2f} ×), which no noise within the band explains"
+        )
     why = structure_at_dominant_frequency(problem.t[first], null.residual[first], problem.y[first])
     if not why:
         return ""
@@ -539,6 +552,11 @@ def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> Sear
     ranked = _ranked(candidates)
     if not ranked or ranked[0].delta_bic > -DELTA_BIC_MARGIN:
         return _nothing_missing(problem, null, candidates)
+    if systematic(problem, null) == 0.0:  # no gap: nothing a candidate could close
+        why = "the base model's residual is no larger than the white-noise level (gap 0)"
+        return _nothing_missing(
+            problem, null, candidates, [f"{ranked[0].name} passed ΔBIC but {why}"]
+        )
     gap_before = nrmse(problem, null)
     picked = _plausible_best(ranked)
     if picked is None:
