@@ -397,6 +397,12 @@ def build_parser() -> argparse.ArgumentParser:
         "experiment", help="experiment YAML file, or the name of a shipped example experiment"
     )
     discrepancy.add_argument("--out", required=True, help="output folder")
+    discrepancy.add_argument(
+        "--no-intervals",
+        dest="intervals",
+        action="store_false",
+        help="skip the 95 %% intervals and correlations of the fitted parameters",
+    )
 
     listing = command(
         "list",
@@ -542,12 +548,12 @@ def _compare(args: argparse.Namespace, quiet: bool) -> int:
     return EXIT_OK
 
 
-def _discrepancy(experiment_yaml: str, out: str) -> dict:
+def _discrepancy(experiment_yaml: str, out: str, intervals: bool) -> dict:
     """Run the discrepancy workflow (:func:`panto_doe.discrepancy.run_discrepancy`) on an
     experiment file or a shipped example's name (``free_decay_friction``); its summary."""
     from panto_doe.discrepancy import run_discrepancy  # deferred: loads the model (Exudyn)
 
-    return run_discrepancy(resolve_experiment(experiment_yaml), output_folder(out))
+    return run_discrepancy(resolve_experiment(experiment_yaml), output_folder(out), intervals)
 
 
 def _model_changes(args: argparse.Namespace) -> dict[str, object]:
@@ -666,7 +672,7 @@ def _command(args: argparse.Namespace) -> int:
         )
         _say(quiet, f"analysis written to {out_dir}")
         return EXIT_OK
-    summary = _discrepancy(args.experiment, args.out)
+    summary = _discrepancy(args.experiment, args.out, args.intervals)
     named = summary.get("named_effect")
     _say(
         quiet,
@@ -676,6 +682,13 @@ def _command(args: argparse.Namespace) -> int:
         f"{summary['gap_after']:.4g}, raw nrmse {summary['gap_before_raw']:.4g} → "
         f"{summary['gap_after_raw']:.4g}; results in {args.out}",
     )
+    if summary.get("parameters"):
+        from panto_doe.discrepancy.outputs import interval_text  # deferred: matplotlib
+
+        units = summary.get("parameter_units", {})
+        for entry in summary["parameters"]:
+            if entry["role"] != "nuisance":  # sensor bias, initial state: in the report
+                _say(quiet, f"  {entry['role']}: {interval_text(entry, units)}")
     if summary.get("validation_gap"):
         v = summary["validation_gap"]
         _say(

@@ -215,6 +215,40 @@ def _chain_text(fitted: dict[str, float]) -> str:
     return ", ".join(parts)
 
 
+def interval_text(entry: dict, units: dict) -> str:
+    """One fitted parameter of ``discrepancy.json``'s ``parameters`` in plain text:
+    ``friction_N = 0.3089 N (95 %: 0.3071 to 0.3107)``, "not identifiable" when so."""
+    name, unit = quantity(entry["name"], units.get(entry["name"], entry["unit"]))
+    lo, hi = entry["ci95"]
+    text = f"{name} = {_sig(entry['value'], unit)} (95 %: {lo:.4g} to {hi:.4g})"
+    return html.unescape(text) + ("" if entry["identifiable"] else " not identifiable")
+
+
+def _unidentified(summary: dict, roles: tuple[str, ...]) -> list[dict]:
+    return [
+        e for e in summary.get("parameters", []) if e["role"] in roles and not e["identifiable"]
+    ]
+
+
+def _identifiability_clause(summary: dict) -> str:
+    """'; not identifiable from this record: k3 (why); ...' for the named effect's and the
+    declared refits' parameters the record does not identify ('' when it identifies all)."""
+    weak = _unidentified(summary, ("effect", "refit"))
+    if not weak:
+        return ""
+    why = "; ".join(f"{e['name']} ({e['why']})" for e in weak)
+    return f"; not identifiable from this record: {why}"
+
+
+def _fitted_text(summary: dict, units: dict) -> str:
+    """The named effect's fitted values, with their 95 % intervals when computed."""
+    if not summary.get("parameters"):
+        return html.unescape(_values(summary["fitted"], units))
+    return ", ".join(
+        interval_text(e, units) for e in summary["parameters"] if e["role"] != "nuisance"
+    )
+
+
 def verdict_sentence(summary: dict) -> str:
     """The verdict in one sentence (plain text), with 4 significant digits and units."""
     units = summary.get("parameter_units", {})
@@ -225,22 +259,29 @@ def verdict_sentence(summary: dict) -> str:
     ranked = [c for c in summary["candidates"] if c["delta_bic"] is not None]
     if summary["verdict"] == "explained":
         best = ranked[0] if ranked else {"delta_bic": None}
-        fitted = html.unescape(_values(summary["fitted"], units))
+        fitted = _fitted_text(summary, units)
+        weak = _identifiability_clause(summary)
         if summary["category"] == MEASUREMENT:
             return (
                 f"Explained by the measurement chain: {summary['named_effect']} — "
                 f"{_chain_text(summary['fitted'])}; the disagreement is the sensor, not the "
-                f"{MECHANISM.get(summary['kind'], 'mechanism')}; ΔBIC {best['delta_bic']:.4g}; "
-                f"{gap}."
+                f"{MECHANISM.get(summary['kind'], 'mechanism')}{weak}; ΔBIC "
+                f"{best['delta_bic']:.4g}; {gap}."
             )
         drift = "".join(
             f"; {k} drifted {d['relative_change']:+.2%} (within its ±{d['tolerance']:.0%} "
             "tolerance: parameter_drift)"
             for k, d in summary.get("parameter_drift", {}).items()
         )
+        if _unidentified(summary, ("effect",)):
+            return (
+                f"Explained, but not with confidence: {summary['named_effect']} "
+                f"({summary['category']}) fits best — fitted {fitted}{drift}{weak}; ΔBIC "
+                f"{best['delta_bic']:.4g}; {gap}."
+            )
         return (
             f"Explained: {summary['named_effect']} ({summary['category']}) is missing from the "
-            f"base model — fitted {fitted}{drift}; ΔBIC {best['delta_bic']:.4g}; {gap}."
+            f"base model — fitted {fitted}{drift}{weak}; ΔBIC {best['delta_bic']:.4g}; {gap}."
         )
     if summary["verdict"] == "unexplained":
         why = "; ".join(summary.get("notes", [])[:1]) or (
@@ -267,6 +308,37 @@ def _separations(candidates: list[dict], margin: float) -> list[str]:
             f"({best['delta_bic']:.4g} against {other['delta_bic']:.4g}): {how}"
         )
     return out
+
+
+def parameter_tables(summary: dict) -> str:
+    """HTML: the chosen explanation's fitted parameters with their 95 % intervals and
+    identifiability, and their correlation matrix ('' when none were computed)."""
+    entries = summary.get("parameters")
+    if not entries:
+        return ""
+    units = summary.get("parameter_units", {})
+    rows = "".join(
+        f"<tr><td>{html.escape(e['name'])}</td><td>{e['role']}</td>"
+        f"<td class=n>{_sig(e['value'])}</td><td class=n>{_sig(e['ci95'][0])}</td>"
+        f"<td class=n>{_sig(e['ci95'][1])}</td>"
+        f"<td>{html.escape(quantity(e['name'], units.get(e['name'], e['unit']))[1])}</td>"
+        f"<td>{'yes' if e['identifiable'] else 'no: ' + html.escape(e['why'])}</td></tr>"
+        for e in entries
+    )
+    corr = summary["parameter_correlation"]
+    head = "".join(f"<th>{html.escape(n)}</th>" for n in corr["names"])
+    matrix = "".join(
+        f"<tr><th>{html.escape(n)}</th>" + "".join(f"<td class=n>{c:.3f}</td>" for c in row)
+        for n, row in zip(corr["names"], corr["matrix"], strict=True)
+    )
+    return (
+        "<h2>Fitted parameters: 95 % intervals</h2>"
+        f"<p>{html.escape(summary['interval_method'])}.</p>"
+        "<table><tr><th>parameter</th><th>role</th><th>value</th><th>95 % low</th>"
+        f"<th>95 % high</th><th>unit</th><th>identifiable</th></tr>{rows}</table>"
+        f"<h2>Correlations of the fitted parameters</h2><table><tr><th></th>{head}</tr>"
+        f"{matrix}</table>"
+    )
 
 
 def write_report(summary: dict, out_dir: Path) -> Path:
@@ -339,6 +411,7 @@ table{{border-collapse:collapse;margin:0.8em 0}}img{{max-width:100%}}
 <h2>Verdict</h2>
 <p class=verdict>{html.escape(verdict_sentence(summary))}</p>
 <table>{fact_rows}</table>
+{parameter_tables(summary)}
 <ul>{notes}</ul>
 <h2>Candidates</h2>
 <p>Named only with ΔBIC ≤ −{summary["margins"]["delta_bic"]:g} (effective samples), a better

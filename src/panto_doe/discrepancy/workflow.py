@@ -24,6 +24,7 @@ from panto_doe.discrepancy.effects import PARAMETER_DRIFT, category, effects_for
 from panto_doe.discrepancy.experiment import Experiment, load_experiment
 from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz, residual_fingerprint
 from panto_doe.discrepancy.fitting import FitResult, Problem
+from panto_doe.discrepancy.intervals import summary_entries
 from panto_doe.discrepancy.line_problem import line_case, review_line_outcome
 from panto_doe.discrepancy.measurement import GAIN, measurement_effects
 from panto_doe.discrepancy.plausibility import mechanism_checks
@@ -231,8 +232,14 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
     return case, outcome
 
 
-def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> dict:
-    """Run the whole workflow on one experiment file; write the artefacts; return the summary."""
+def run_discrepancy(
+    experiment_yaml_path: str | Path, out_dir: str | Path, intervals: bool = True
+) -> dict:
+    """Run the whole workflow on one experiment file; write the artefacts; return the summary.
+
+    ``intervals``: the named effect's 95 % intervals and correlations
+    (:mod:`panto_doe.discrepancy.intervals`; False skips them).
+    """
     exp = load_experiment(experiment_yaml_path)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -311,6 +318,11 @@ def run_discrepancy(experiment_yaml_path: str | Path, out_dir: str | Path) -> di
         doc = _corrected_parameter_set(exp, case, values, summary)
         curves = _curves(exp, case, outcome.null, corr_pred, base_pred)
         unit = "m" if exp.kind == "free_decay" else "N"
+    if intervals and chosen:
+        units = summary.get("parameter_units", {})
+        summary.update(
+            summary_entries(p, chosen.effects, case.refit, chosen.result, exp.refit, units)
+        )
     outputs.write_parameter_set(doc, out / "corrected_model.yaml")
     outputs.comparison_figure(curves, out / "comparison.png")
     outputs.fingerprint_figure(

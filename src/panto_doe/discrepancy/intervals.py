@@ -1,0 +1,255 @@
+"""95 % intervals, correlations and identifiability of a fit's parameters.
+
+Asymptotic (sandwich) intervals at the optimum, for any problem of any kind: the residual
+of :func:`panto_doe.discrepancy.fitting.evaluate` (sensor bias and drift projected out, as
+in the fit) is differentiated by central differences in each fitted parameter, and
+
+    Cov(θ̂) = A⁻¹ B A⁻¹,   A = GᵀG,   B = Σ_h w_h γ̂(h) Σ_t g_t g_{t+h}ᵀ,
+
+per channel, G the Jacobian of the residual weighted as the fit weights it (1/σ̂ of each
+channel), γ̂ the autocovariance of the weighted residual and w_h a Bartlett lag window
+(:func:`lag_window`). For white noise B = σ² A and the interval is the textbook
+``1.96 √diag(σ² A⁻¹)``; for a sensitivity constant in time (a bias) it is that interval
+widened by √τ_int, τ_int the residual's integrated autocorrelation time — the effective
+sample size of the ΔBIC (:func:`panto_doe.discrepancy.fitting.effective_sample_size`).
+In between, each parameter is counted in the effective samples of its own sensitivity: a
+parameter acting at the motion's frequencies is widened by the noise spectrum there, not
+at zero frequency.
+
+Why not a block bootstrap or a profile likelihood: both refit the model tens to hundreds of
+times, and on a line test every evaluation is a full-model run; this needs 2k evaluations
+for k parameters, a few per cent of a search.
+
+A parameter is *not identifiable from this record* when its interval contains the value at
+which its term is absent (``ParamSpec.off``: 0, a sensor gain 1; tested for the named
+effect's parameters and the declared refits, not for the nuisance every model carries:
+sensor bias, initial state) or when it is correlated beyond :data:`MAX_CORRELATION` with
+another fitted parameter.
+
+References
+----------
+H. White, "A heteroskedasticity-consistent covariance matrix estimator", Econometrica 48
+(1980) 817–838; W. K. Newey, K. D. West, "A simple, positive semi-definite,
+heteroskedasticity and autocorrelation consistent covariance matrix", Econometrica 55 (1987)
+703–708; L. Ljung, "System Identification", 2nd ed. (1999), §9.3.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.stats import norm
+
+from panto_doe.discrepancy.effects import ParamSpec
+from panto_doe.discrepancy.fitting import FitResult, Problem, evaluate
+from panto_doe.units import unit_of
+
+#: Two-sided 95 % quantile of the normal distribution (asymptotic interval).
+Z95 = float(norm.ppf(0.975))
+#: A pair correlated beyond this cannot be told apart from the record (the issue's rule:
+#: the data fix only a combination of the two).
+MAX_CORRELATION = 0.95
+#: Central-difference step as a share of max(scale, |value|): the fit's own step
+#: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps would
+#: differentiate the tabulated simulation's interpolation noise.
+RELATIVE_STEP = 1e-3
+#: Bartlett window length as a multiple of the lag where the residual's autocorrelation has
+#: died out (Geyer's initial positive sequence): the window's weights are then ≥ 2/3 over
+#: the correlated lags (an AR(1) of τ_int 19 is under-read by ≈ 4 % in variance).
+WINDOW_PER_CORRELATION_LAG = 3
+#: Roles of a fitted parameter (:attr:`ParameterInterval.role`).
+EFFECT, REFIT, NUISANCE = "effect", "refit", "nuisance"
+
+
+@dataclass(frozen=True)
+class ParameterInterval:
+    """One fitted parameter with its 95 % interval and whether the record identifies it."""
+
+    name: str
+    value: float
+    unit: str
+    lo: float
+    hi: float
+    identifiable: bool
+    #: "effect" (the named effect's), "refit" (a declared base value) or "nuisance" (fitted
+    #: in every model by the kind: sensor bias and drift, initial state)
+    role: str
+    why: str = ""
+
+    def as_dict(self) -> dict:
+        """The ``discrepancy.json`` entry: name, value, unit, ci95, identifiable (and why)."""
+        out = {
+            "name": self.name,
+            "value": self.value,
+            "unit": self.unit,
+            "ci95": [self.lo, self.hi],
+            "identifiable": self.identifiable,
+            "role": self.role,
+        }
+        if self.why:
+            out["why"] = self.why
+        return out
+
+
+@dataclass(frozen=True)
+class Uncertainty:
+    """Intervals of every fitted parameter and their correlation matrix (same order)."""
+
+    parameters: tuple[ParameterInterval, ...]
+    correlation: np.ndarray
+
+
+def correlation_lag(residual: np.ndarray) -> int:
+    """Lag where the autocorrelation of ``residual`` has died out: the end of Geyer's initial
+    positive sequence (the first pair of lags whose sum is not positive), ≥ 1."""
+    r = np.asarray(residual, float) - np.mean(residual)
+    n = r.size
+    if n < 4 or not np.any(r):
+        return 1
+    f = np.fft.rfft(r, 2 * n)
+    acov = np.fft.irfft(f * np.conj(f))[:n]
+    for m in range(n // 2):
+        if acov[2 * m] + acov[2 * m + 1] <= 0:
+            return max(2 * m, 1)
+    return n // 2
+
+
+def lag_window(n: int, corr_lag: int) -> np.ndarray:
+    """Bartlett weights w_h, h = 0 … H−1, H = :data:`WINDOW_PER_CORRELATION_LAG` × the
+    correlation lag (at most n/2); Bartlett keeps the estimate positive semi-definite."""
+    length = int(min(WINDOW_PER_CORRELATION_LAG * corr_lag + 1, max(n // 2, 1)))
+    return 1.0 - np.arange(length) / length
+
+
+def _cross(a: np.ndarray, b: np.ndarray, length: int) -> np.ndarray:
+    """Σ_t a_t b_{t+h} for h = 0 … length−1 (columns of a and b pairwise: shape (length,
+    k, k)), by FFT."""
+    n = a.shape[0]
+    size = 1 << int(np.ceil(np.log2(2 * n)))
+    fa, fb = np.fft.rfft(a, size, axis=0), np.fft.rfft(b, size, axis=0)
+    prod = np.conj(fa)[:, :, None] * fb[:, None, :]
+    return np.fft.irfft(prod, size, axis=0)[:length]
+
+
+def meat(residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
+    """B = Σ_{|h|<H} w_h γ̂(h) Σ_t g_t g_{t+h}ᵀ of one channel (weighted residual and
+    Jacobian, samples in rows), with the lag window of :func:`lag_window`."""
+    n, k = jac.shape
+    w = lag_window(n, correlation_lag(residual))
+    r = residual - np.mean(residual)
+    gamma = _cross(r[:, None], r[:, None], w.size)[:, 0, 0] / n
+    s = _cross(jac, jac, w.size)
+    out = w[0] * gamma[0] * s[0]
+    for h in range(1, w.size):
+        out = out + w[h] * gamma[h] * (s[h] + s[h].T)
+    return out * n / max(n - k, 1)
+
+
+def jacobian(problem: Problem, specs: Sequence[ParamSpec], values: dict[str, float]) -> np.ndarray:
+    """∂(residual)/∂θ at ``values`` by central differences (one-sided at a bound), the
+    residual that of :func:`evaluate` (sensor bias and drift projected out): n × k."""
+    cols = []
+    for spec in specs:
+        x = values[spec.name]
+        h = RELATIVE_STEP * max(spec.scale, abs(x))
+        up, down = min(x + h, spec.upper), max(x - h, spec.lower)
+        r_up = evaluate(problem, {**values, spec.name: up}, len(specs)).residual
+        r_down = evaluate(problem, {**values, spec.name: down}, len(specs)).residual
+        cols.append((r_up - r_down) / max(up - down, 1e-300))
+    return np.column_stack(cols)
+
+
+def covariance(problem: Problem, residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
+    """Sandwich covariance A⁻¹ B A⁻¹ of the module docstring, channels independent."""
+    channels = np.unique(problem.channel)
+    weight = 1.0 / problem.sigma[np.searchsorted(channels, problem.channel)]
+    r, g = residual * weight, jac * weight[:, None]
+    bread = g.T @ g
+    filling = sum(meat(r[problem.channel == c], g[problem.channel == c]) for c in channels)
+    inv = np.linalg.pinv(bread)
+    return inv @ filling @ inv
+
+
+def _why_not(spec: ParamSpec, lo: float, hi: float, tested: bool, partners: list[str]) -> str:
+    reasons = []
+    if tested and lo <= spec.off <= hi:
+        reasons.append(f"its 95 % interval contains {spec.off:g} (the term absent)")
+    if partners:
+        reasons.append(f"correlated beyond {MAX_CORRELATION:g} with {', '.join(partners)}")
+    return "; ".join(reasons)
+
+
+def parameter_intervals(
+    problem: Problem,
+    specs: Sequence[ParamSpec],
+    result: FitResult,
+    units: dict[str, str],
+    roles: dict[str, str],
+) -> Uncertainty:
+    """Intervals, correlations and identifiability of the fitted ``specs`` of ``result``.
+
+    ``units`` and ``roles`` (:attr:`ParameterInterval.role`) by name; every role but
+    "nuisance" has its interval checked against the value at which its term is absent
+    (nuisance only by correlation). The intervals are clipped to the fit's bounds.
+    """
+    jac = jacobian(problem, specs, result.values)
+    cov = covariance(problem, result.residual, jac)
+    sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = np.nan_to_num(cov / np.outer(sd, sd))
+    np.fill_diagonal(corr, 1.0)
+    out = []
+    for i, spec in enumerate(specs):
+        value = result.values[spec.name]
+        lo = max(value - Z95 * sd[i], spec.lower)
+        hi = min(value + Z95 * sd[i], spec.upper)
+        partners = [
+            specs[j].name for j in range(len(specs)) if j != i and abs(corr[i, j]) > MAX_CORRELATION
+        ]
+        role = roles[spec.name]
+        why = _why_not(spec, lo, hi, role != NUISANCE, partners)
+        unit = units.get(spec.name, "")
+        out.append(ParameterInterval(spec.name, value, unit, lo, hi, not why, role, why))
+    return Uncertainty(tuple(out), corr)
+
+
+#: How the intervals are computed, written beside them in ``discrepancy.json``.
+METHOD = (
+    "asymptotic sandwich A^-1 B A^-1 at the optimum: A = J'J of the residual's Jacobian "
+    "(central differences), B with the residual's autocovariance under a Bartlett lag window "
+    "(3 x the lag where its autocorrelation dies out); 95 % = estimate +- 1.96 sd, clipped to "
+    "the fit's bounds"
+)
+
+
+def summary_entries(
+    problem: Problem,
+    effects: Sequence,
+    refit: Sequence[ParamSpec],
+    result: FitResult,
+    declared: Collection[str],
+    units: dict[str, str],
+) -> dict:
+    """``parameters``, ``parameter_correlation`` and ``interval_method`` of
+    ``discrepancy.json`` for the chosen explanation: its ``effects``' parameters and the
+    ``refit`` specs, fitted in ``result``; the zero test (:func:`parameter_intervals`) for
+    the effects' parameters and the ``declared`` refits (the other refits are the kind's
+    nuisance)."""
+    own = {p.name: p for e in effects for p in e.params}
+    specs = [*own.values(), *(p for p in refit if p.name not in own)]
+    roles = {
+        s.name: EFFECT if s.name in own else REFIT if s.name in declared else NUISANCE
+        for s in specs
+    }
+    units = {s.name: units.get(s.name) or unit_of(s.name) for s in specs}
+    unc = parameter_intervals(problem, specs, result, units, roles)
+    return {
+        "parameters": [p.as_dict() for p in unc.parameters],
+        "parameter_correlation": {
+            "names": [s.name for s in specs],
+            "matrix": unc.correlation.tolist(),
+        },
+        "interval_method": METHOD,
+    }

@@ -1,0 +1,143 @@
+"""95 % intervals of fitted parameters under coloured noise (discrepancy/intervals.py).
+
+A problem whose answer is known exactly: y = a sin(2π f_a t) + b sin(2π f_b t) + e, with e
+an AR(1) process (ρ = 0.9, integrated autocorrelation time 19 samples), drawn 200 times.
+The intervals must cover the true (a, b) in 90–99 % of the draws — and the textbook white-
+noise interval, which ignores the colour, must not (so the check can fail).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from panto_doe.discrepancy.effects import ParamSpec
+from panto_doe.discrepancy.fitting import Problem, fit
+from panto_doe.discrepancy.intervals import (
+    NUISANCE,
+    Z95,
+    parameter_intervals,
+    summary_entries,
+)
+from panto_doe.discrepancy.outputs import verdict_sentence
+
+N, DT, RHO = 2000, 0.01, 0.9
+F_SLOW_HZ, F_FAST_HZ = 0.35, 12.0  # AR(1) spectrum at f_fast: 1/80 of that at f_slow
+TRUE = {"a": 1.0, "b": 0.2}
+SPECS = tuple(ParamSpec(n, -10.0, 10.0, 1.0, (-10.0, 10.0), "test") for n in ("a", "b"))
+T = np.arange(N) * DT
+COLUMNS = {
+    "a": np.sin(2 * np.pi * F_SLOW_HZ * T),
+    "b": np.sin(2 * np.pi * F_FAST_HZ * T),
+}
+
+
+def _ar1(rng: np.random.Generator, sigma: float) -> np.ndarray:
+    e = rng.normal(0.0, sigma * np.sqrt(1 - RHO**2), N)
+    for i in range(1, N):
+        e[i] += RHO * e[i - 1]
+    return e
+
+
+def _problem(y: np.ndarray, columns=COLUMNS) -> Problem:
+    def predict(values: dict[str, float]) -> np.ndarray:
+        return sum(values[k] * col for k, col in columns.items())
+
+    return Problem("test", dict(TRUE), T, y, np.zeros(N, int), predict, 0.0, 0.0)
+
+
+def _draw(seed: int) -> tuple[Problem, object]:
+    rng = np.random.default_rng(seed)
+    problem = _problem(_problem(np.zeros(N)).predict(TRUE) + _ar1(rng, 0.3))
+    return problem, fit(problem, SPECS, [TRUE])
+
+
+@pytest.fixture(scope="module")
+def draws():
+    return [_draw(seed) for seed in range(200)]
+
+
+def test_intervals_cover_the_truth_under_coloured_noise(draws):
+    hits = np.zeros(2)
+    for problem, result in draws:
+        unc = parameter_intervals(problem, SPECS, result, {}, {"a": "effect", "b": "effect"})
+        hits += [p.lo <= TRUE[p.name] <= p.hi for p in unc.parameters]
+    coverage = hits / len(draws)
+    # 200 draws: a standard error of 1.5 % at 95 %; 0.90 and 0.99 are > 3 of them away
+    assert np.all(coverage >= 0.90) and np.all(coverage <= 0.99), coverage
+
+
+def test_the_white_noise_interval_fails_the_same_check(draws):
+    """The textbook interval 1.96 √(s² (JᵀJ)⁻¹) under-covers the slow sine's amplitude:
+    the coverage check above can fail."""
+    jac = np.column_stack(list(COLUMNS.values()))
+    inv = np.linalg.inv(jac.T @ jac)
+    hits = 0
+    for _, result in draws:
+        s2 = result.rss / (N - 2)
+        half = Z95 * np.sqrt(s2 * inv[0, 0])
+        hits += abs(result.values["a"] - TRUE["a"]) <= half
+    assert hits / len(draws) < 0.6
+
+
+def test_a_fast_parameter_is_not_widened_by_the_slow_noise(draws):
+    """The fast sine sits where the AR(1) spectrum is low: its interval is narrower than
+    the white one widened by √τ_int (the effective-sample-size interval)."""
+    problem, result = draws[0]
+    unc = parameter_intervals(problem, SPECS, result, {}, {"a": "effect", "b": "effect"})
+    fast = unc.parameters[1]
+    white = Z95 * np.sqrt(result.rss / (N - 2) / np.sum(COLUMNS["b"] ** 2))
+    tau = (1 + RHO) / (1 - RHO)
+    assert fast.hi - fast.lo < 0.5 * 2 * white * np.sqrt(tau)
+
+
+def test_collinear_pair_and_absent_term_are_not_identifiable():
+    rng = np.random.default_rng(7)
+    twin = COLUMNS["a"] + 0.02 * np.cos(2 * np.pi * F_SLOW_HZ * T)
+    columns = {"a": COLUMNS["a"], "b": twin}
+    problem = _problem(COLUMNS["a"] + _ar1(rng, 0.3), columns)
+    result = fit(problem, SPECS, [{"a": 1.0, "b": 0.0}])
+    unc = parameter_intervals(problem, SPECS, result, {}, {"a": "effect", "b": NUISANCE})
+    assert abs(unc.correlation[0, 1]) > 0.95
+    assert [p.identifiable for p in unc.parameters] == [False, False]
+    assert "correlated beyond 0.95 with b" in unc.parameters[0].why
+    # b's interval contains 0, but a nuisance parameter is judged by correlation only
+    assert "contains 0" not in unc.parameters[1].why
+
+    alone = _problem(COLUMNS["a"] + _ar1(rng, 0.3), {"a": COLUMNS["a"], "b": COLUMNS["b"]})
+    res = fit(alone, SPECS, [TRUE])
+    unc = parameter_intervals(alone, SPECS, res, {}, {"a": "effect", "b": "effect"})
+    assert unc.parameters[0].identifiable
+    assert "contains 0 (the term absent)" in unc.parameters[1].why  # the true b is 0
+
+
+def test_summary_entries_and_the_verdict_say_when_the_effect_is_not_identifiable():
+    class Effect:  # the two attributes summary_entries reads of an effect
+        params = (SPECS[1],)
+
+    rng = np.random.default_rng(3)
+    problem = _problem(COLUMNS["a"] + _ar1(rng, 0.3))
+    result = fit(problem, SPECS, [TRUE])
+    entries = summary_entries(problem, (Effect,), (SPECS[0],), result, ("a",), {"a": "V"})
+    assert [(e["name"], e["role"], e["unit"]) for e in entries["parameters"]] == [
+        ("b", "effect", ""),
+        ("a", "refit", "V"),
+    ]
+    assert entries["parameter_correlation"]["names"] == ["b", "a"]
+    summary = {
+        "verdict": "explained",
+        "named_effect": "fast_sine",
+        "category": "missing_physics",
+        "kind": "test",
+        "fitted": result.values,
+        "candidates": [{"delta_bic": -20.0}],
+        "gap_before": 0.1,
+        "gap_after": 0.01,
+        "gap_before_raw": 0.1,
+        "gap_after_raw": 0.01,
+        **entries,
+    }
+    text = verdict_sentence(summary)
+    assert text.startswith("Explained, but not with confidence: fast_sine")
+    assert "not identifiable from this record: b (its 95 % interval contains 0" in text
+    assert "a = " in text and "V (95 %: " in text
