@@ -4,10 +4,12 @@ Records of the independent driven generator (:mod:`panto_doe.discrepancy.driven_
 the cells and magnitudes of ``scripts/driven_scores.py``) with *coloured* position noise:
 an AR(1) process of the same RMS as the score table's white noise (ρ = ``--rho``, an
 integrated autocorrelation time (1 + ρ)/(1 − ρ) samples — the sensor's anti-alias filter
-and a drifting encoder, not white noise). Each record is diagnosed by the workflow; where
-the hidden effect is named, each of its parameters and the refitted mass (true 2 kg) is
-checked: does its interval (:mod:`panto_doe.discrepancy.intervals`) contain the true
-value, and how wide is it against the value.
+and a drifting encoder, not white noise). Each record is diagnosed by the workflow with
+the hidden effect as its one candidate (``candidates:``; whether the search names the right
+effect among all is what the score tables count, at many times the cost); where it is
+named, each of its parameters and the refitted mass (true 2 kg) is checked: does its
+interval (:mod:`panto_doe.discrepancy.intervals`) contain the true value, and how wide is
+it against the value.
 
     python scripts/interval_coverage.py --seeds 6 --method output_error --fs 50 --csv C
     python scripts/interval_coverage.py --merge C        # the table of a CSV
@@ -64,8 +66,12 @@ def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
     from panto_doe.discrepancy.workflow import diagnose
 
     rng = np.random.default_rng(seed)
-    truth = {**hidden(effect, rng), "mass_kg": BASE["mass_kg"]}
-    sys_ = TrueSystem(**{**BASE, **truth})
+    change = hidden(effect, rng)
+    sys_ = TrueSystem(**{**BASE, **change})
+    truth = {**change, "mass_kg": BASE["mass_kg"]}
+    if "end_stop_stiffness_N_per_m" in change:  # the generator's K_B adds to K beyond S; the
+        # workflow's law (driven.py, f = … + (K_B − K) ramp(x − S)) names the total K_B
+        truth["end_stop_stiffness_N_per_m"] += BASE["stiffness_N_per_m"]
     u = multisine(rng, 0.5, 15.0, FORCE_RMS_N)
     rec = generate(sys_, u, DURATION_S, fs_hz, rng, FORCE_NOISE, 0.0, BIAS, DRIFT)
     x = rec.x + ar1(rng, rec.x.size, rho, POSITION_NOISE * np.ptp(rec.x_true))
@@ -80,6 +86,7 @@ def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
             "system": BASE,
             "refit": ["mass_kg"],
             "sensor": {"bias_fraction": BIAS, "drift_fraction": DRIFT},
+            "candidates": [effect],
         }
         (Path(tmp) / "drive.yaml").write_text(yaml.safe_dump(doc), encoding="utf-8")
         exp = load_experiment(Path(tmp) / "drive.yaml")

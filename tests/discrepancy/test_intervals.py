@@ -8,9 +8,16 @@ noise interval, which ignores the colour, must not (so the check can fail).
 
 from __future__ import annotations
 
-import numpy as np
-import pytest
+import json
+from pathlib import Path
 
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from panto_doe.cli import build_parser
+from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
 from panto_doe.discrepancy.effects import ParamSpec
 from panto_doe.discrepancy.fitting import Problem, fit
 from panto_doe.discrepancy.intervals import (
@@ -20,6 +27,7 @@ from panto_doe.discrepancy.intervals import (
     summary_entries,
 )
 from panto_doe.discrepancy.outputs import verdict_sentence
+from panto_doe.discrepancy.workflow import run_discrepancy
 
 N, DT, RHO = 2000, 0.01, 0.9
 F_SLOW_HZ, F_FAST_HZ = 0.35, 12.0  # AR(1) spectrum at f_fast: 1/80 of that at f_slow
@@ -104,6 +112,13 @@ def test_collinear_pair_and_absent_term_are_not_identifiable():
     # b's interval contains 0, but a nuisance parameter is judged by correlation only
     assert "contains 0" not in unc.parameters[1].why
 
+    same = _problem(COLUMNS["a"] + _ar1(rng, 0.3), {"a": COLUMNS["a"], "b": COLUMNS["a"]})
+    res = fit(same, SPECS, [{"a": 0.5, "b": 0.5}])
+    unc = parameter_intervals(same, SPECS, res, {}, {"a": "effect", "b": NUISANCE})
+    # one column twice: only a + b is fixed, each alone anywhere within the fit's bounds
+    assert [(p.lo, p.hi) for p in unc.parameters] == [(-10.0, 10.0)] * 2
+    assert all("fills the fit's bounds" in p.why for p in unc.parameters)
+
     alone = _problem(COLUMNS["a"] + _ar1(rng, 0.3), {"a": COLUMNS["a"], "b": COLUMNS["b"]})
     res = fit(alone, SPECS, [TRUE])
     unc = parameter_intervals(alone, SPECS, res, {}, {"a": "effect", "b": "effect"})
@@ -141,3 +156,58 @@ def test_summary_entries_and_the_verdict_say_when_the_effect_is_not_identifiable
     assert text.startswith("Explained, but not with confidence: fast_sine")
     assert "not identifiable from this record: b (its 95 % interval contains 0" in text
     assert "a = " in text and "V (95 %: " in text
+
+
+def _driven_experiment(tmp_path: Path) -> Path:
+    """A driven record (independent generator) hiding a cubic spring, 4 s at 500 Hz; the
+    experiment offers that one candidate (the search over all is the score tables')."""
+    system = {"mass_kg": 2.0, "stiffness_N_per_m": 2000.0, "viscous_damping_Ns_per_m": 20.0}
+    rng = np.random.default_rng(5)
+    u = multisine(rng, 0.5, 15.0, 50.0)
+    truth = TrueSystem(**system, progressive_stiffness_N_per_m3=K3_TRUE)
+    rec = generate(truth, u, 4.0, 500.0, rng, 0.003, 0.0005, 0.01, 0.005)
+    pd.DataFrame({"time_s": rec.t, "force_N": rec.u, "position_m": rec.x}).to_csv(
+        tmp_path / "drive.csv", index=False
+    )
+    doc = {
+        "kind": "driven",
+        "data": "drive.csv",
+        "system": {**system, "friction_N": 0.0},
+        "refit": ["mass_kg"],
+        "sensor": {"bias_fraction": 0.01, "drift_fraction": 0.005},
+        "candidates": ["progressive_stiffness"],
+    }
+    (tmp_path / "drive.yaml").write_text(yaml.safe_dump(doc), "utf-8")
+    return tmp_path / "drive.yaml"
+
+
+K3_TRUE = 8e4  # N/m³: 0.26 × K / x² at the record's ≈ 0.1 m travel, a clear hardening
+
+
+def test_the_workflow_writes_intervals_and_skips_them_on_request(tmp_path: Path):
+    path = _driven_experiment(tmp_path)
+    summary = run_discrepancy(path, tmp_path / "with")
+    assert summary["named_effect"] == "progressive_stiffness"
+    k3, mass = summary["parameters"]
+    assert (k3["name"], k3["role"], k3["unit"]) == (
+        "progressive_stiffness_N_per_m3",
+        "effect",
+        "N/m^3",
+    )
+    assert k3["ci95"][0] <= K3_TRUE <= k3["ci95"][1] and k3["identifiable"]
+    assert mass["ci95"][0] <= 2.0 <= mass["ci95"][1]
+    written = json.loads((tmp_path / "with" / "discrepancy.json").read_text())
+    assert written["parameters"][0]["ci95"] == k3["ci95"]
+    assert written["parameter_correlation"]["names"] == [k3["name"], "mass_kg"]
+    page = (tmp_path / "with" / "report.html").read_text()
+    assert "Fitted parameters: 95 % intervals" in page and "(95 %: " in page
+    skipped = run_discrepancy(path, tmp_path / "without", intervals=False)
+    assert "parameters" not in skipped and skipped["fitted"] == summary["fitted"]
+    assert "95 % intervals" not in (tmp_path / "without" / "report.html").read_text()
+
+
+def test_the_cli_flag_skips_the_intervals():
+    args = build_parser().parse_args(["discrepancy", "x.yaml", "--out", "o"])
+    assert args.intervals
+    args = build_parser().parse_args(["discrepancy", "x.yaml", "--out", "o", "--no-intervals"])
+    assert not args.intervals

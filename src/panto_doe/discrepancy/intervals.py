@@ -23,8 +23,9 @@ for k parameters, a few per cent of a search.
 A parameter is *not identifiable from this record* when its interval contains the value at
 which its term is absent (``ParamSpec.off``: 0, a sensor gain 1; tested for the named
 effect's parameters and the declared refits, not for the nuisance every model carries:
-sensor bias, initial state) or when it is correlated beyond :data:`MAX_CORRELATION` with
-another fitted parameter.
+sensor bias, initial state), when it is correlated beyond :data:`MAX_CORRELATION` with
+another fitted parameter, or when its interval fills the fit's bounds (a direction the
+record does not fix: a preload beside the force sensor's bias, one constant force).
 
 References
 ----------
@@ -161,20 +162,31 @@ def jacobian(problem: Problem, specs: Sequence[ParamSpec], values: dict[str, flo
     return np.column_stack(cols)
 
 
-def covariance(problem: Problem, residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
-    """Sandwich covariance A⁻¹ B A⁻¹ of the module docstring, channels independent."""
+def covariance(
+    problem: Problem, residual: np.ndarray, jac: np.ndarray, scale: np.ndarray
+) -> np.ndarray:
+    """Sandwich covariance A⁻¹ B A⁻¹ of the module docstring, channels independent.
+
+    Computed in the parameters divided by ``scale`` (their typical sizes, as the fit scales
+    them), so that the inverse is not set by the units (k3 in N/m³ beside a mass in kg).
+    """
     channels = np.unique(problem.channel)
     weight = 1.0 / problem.sigma[np.searchsorted(channels, problem.channel)]
-    r, g = residual * weight, jac * weight[:, None]
+    r, g = residual * weight, jac * weight[:, None] * scale
     bread = g.T @ g
     filling = sum(meat(r[problem.channel == c], g[problem.channel == c]) for c in channels)
-    inv = np.linalg.pinv(bread)
-    return inv @ filling @ inv
+    try:  # a true inverse: a direction the record does not fix gets a huge variance
+        inv = np.linalg.inv(bread)
+    except np.linalg.LinAlgError:  # exactly collinear columns: nothing is fixed reliably
+        return np.full(bread.shape, np.inf)
+    return (inv @ filling @ inv) * np.outer(scale, scale)
 
 
 def _why_not(spec: ParamSpec, lo: float, hi: float, tested: bool, partners: list[str]) -> str:
     reasons = []
-    if tested and lo <= spec.off <= hi:
+    if lo <= spec.lower and hi >= spec.upper:
+        reasons.append("its 95 % interval fills the fit's bounds")
+    elif tested and lo <= spec.off <= hi:
         reasons.append(f"its 95 % interval contains {spec.off:g} (the term absent)")
     if partners:
         reasons.append(f"correlated beyond {MAX_CORRELATION:g} with {', '.join(partners)}")
@@ -195,8 +207,8 @@ def parameter_intervals(
     (nuisance only by correlation). The intervals are clipped to the fit's bounds.
     """
     jac = jacobian(problem, specs, result.values)
-    cov = covariance(problem, result.residual, jac)
-    sd = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    cov = covariance(problem, result.residual, jac, np.array([s.scale for s in specs]))
+    sd = np.sqrt(np.clip(np.nan_to_num(np.diag(cov), nan=np.inf), 0.0, None))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = np.nan_to_num(cov / np.outer(sd, sd))
     np.fill_diagonal(corr, 1.0)
