@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from scipy.stats import norm
 
 from panto_doe.cli import build_parser
 from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
@@ -73,6 +74,10 @@ def test_intervals_cover_the_truth_under_coloured_noise(draws):
     coverage = hits / len(draws)
     # 200 draws: a standard error of 1.5 % at 95 %; 0.90 and 0.99 are > 3 of them away
     assert np.all(coverage >= 0.90) and np.all(coverage <= 0.99), coverage
+
+
+def test_the_quantile_is_the_normal_distributions():
+    assert Z95 == pytest.approx(norm.ppf(0.975), rel=1e-12)  # rel 1e-12: written to 16 digits
 
 
 def test_the_white_noise_interval_fails_the_same_check(draws):

@@ -41,14 +41,14 @@ from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.stats import norm
 
 from panto_doe.discrepancy.effects import ParamSpec
 from panto_doe.discrepancy.fitting import FitResult, Problem, evaluate
 from panto_doe.units import unit_of
 
-#: Two-sided 95 % quantile of the normal distribution (asymptotic interval).
-Z95 = float(norm.ppf(0.975))
+#: Two-sided 95 % quantile of the normal distribution, scipy.stats.norm.ppf(0.975)
+#: (asymptotic interval; written out: scipy.stats costs half a second to import).
+Z95 = 1.959963984540054
 #: A pair correlated beyond this cannot be told apart from the record (the issue's rule:
 #: the data fix only a combination of the two).
 MAX_CORRELATION = 0.95
