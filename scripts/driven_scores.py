@@ -87,6 +87,26 @@ def hidden(effect: str, rng: np.random.Generator) -> dict[str, float]:
     raise KeyError(effect)
 
 
+def write_experiment(folder: Path, t, u, x, method: str, **more) -> Path:
+    """The record (``drive.csv``) and its experiment file (``drive.yaml``, the declared base
+    model, the mass refitted, the sensor's accuracy; ``more`` fields added) in ``folder``."""
+    pd.DataFrame({"time_s": t, "force_N": u, "position_m": x}).to_csv(
+        folder / "drive.csv", index=False
+    )
+    doc = {
+        "kind": "driven",
+        "method": method,
+        "data": "drive.csv",
+        "system": BASE,
+        "refit": ["mass_kg"],
+        "sensor": {"bias_fraction": BIAS, "drift_fraction": DRIFT},
+        **more,
+    }
+    path = folder / "drive.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return path
+
+
 def run_case(args: tuple[str, int, str, float]) -> dict:
     """Generate one record, diagnose it and judge the outcome against the hidden truth."""
     effect, seed, method, fs_hz = args
@@ -101,20 +121,7 @@ def run_case(args: tuple[str, int, str, float]) -> dict:
     t0 = time.perf_counter()
     rec = generate(sys_, u, DURATION_S, fs_hz, rng, FORCE_NOISE, POSITION_NOISE, BIAS, DRIFT)
     with tempfile.TemporaryDirectory() as tmp:
-        csv_path = Path(tmp) / "drive.csv"
-        pd.DataFrame({"time_s": rec.t, "force_N": rec.u, "position_m": rec.x}).to_csv(
-            csv_path, index=False
-        )
-        doc = {
-            "kind": "driven",
-            "method": method,
-            "data": "drive.csv",
-            "system": BASE,
-            "refit": ["mass_kg"],
-            "sensor": {"bias_fraction": BIAS, "drift_fraction": DRIFT},
-        }
-        exp_path = Path(tmp) / "drive.yaml"
-        exp_path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+        exp_path = write_experiment(Path(tmp), rec.t, rec.u, rec.x, method)
         t1 = time.perf_counter()
         _case, outcome = diagnose(load_experiment(exp_path))
     chosen = outcome.chosen if outcome.verdict == "explained" else None

@@ -29,7 +29,6 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the score table's cells
 from driven_scores import (
@@ -42,6 +41,7 @@ from driven_scores import (
     FORCE_RMS_N,
     POSITION_NOISE,
     hidden,
+    write_experiment,
 )
 
 from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
@@ -76,20 +76,8 @@ def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
     rec = generate(sys_, u, DURATION_S, fs_hz, rng, FORCE_NOISE, 0.0, BIAS, DRIFT)
     x = rec.x + ar1(rng, rec.x.size, rho, POSITION_NOISE * np.ptp(rec.x_true))
     with tempfile.TemporaryDirectory() as tmp:
-        pd.DataFrame({"time_s": rec.t, "force_N": rec.u, "position_m": x}).to_csv(
-            Path(tmp) / "drive.csv", index=False
-        )
-        doc = {
-            "kind": "driven",
-            "method": method,
-            "data": "drive.csv",
-            "system": BASE,
-            "refit": ["mass_kg"],
-            "sensor": {"bias_fraction": BIAS, "drift_fraction": DRIFT},
-            "candidates": [effect],
-        }
-        (Path(tmp) / "drive.yaml").write_text(yaml.safe_dump(doc), encoding="utf-8")
-        exp = load_experiment(Path(tmp) / "drive.yaml")
+        path = write_experiment(Path(tmp), rec.t, rec.u, x, method, candidates=[effect])
+        exp = load_experiment(path)
         case, outcome = diagnose(exp)
     named = outcome.chosen.name if outcome.verdict == "explained" else ""
     if named != effect:
@@ -160,17 +148,12 @@ def main(argv=None) -> int:
         for e in effects
     ]
     rows: list[dict] = []
-    fields = ["hidden", "seed", "named", "parameter", "true", "value", "lo", "hi"]
-    fields += ["covered", "relative_width", "identifiable"]
     with ProcessPoolExecutor(args.workers) as pool:
         for out in pool.map(run_case, cases):
             rows += out
             print(out, flush=True)
-            if args.csv:
-                with args.csv.open("w", newline="") as fh:
-                    w = csv.DictWriter(fh, fieldnames=fields)
-                    w.writeheader()
-                    w.writerows(rows)
+            if args.csv:  # after every record: a run stopped early keeps what it has
+                pd.DataFrame(rows).to_csv(args.csv, index=False)
     print(table(rows))
     return 0
 
