@@ -7,6 +7,9 @@ process (the machine is shared: CPU time is what the work costs) and in wall sec
 their ratio. The issue's target: intervals ≤ 20 % of the analysis.
 
     python benchmarks/bench_intervals.py free_decay_friction silverbox
+
+A copy of an experiment file with fewer ``candidates:`` makes the analysis shorter and the
+ratio a harder test.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import time
 from functools import partial
 
 from panto_doe.discrepancy import load_experiment
+from panto_doe.discrepancy.driven import parameter_units
 from panto_doe.discrepancy.intervals import summary_entries
 from panto_doe.discrepancy.outputs import interval_text
 from panto_doe.discrepancy.workflow import diagnose
@@ -38,6 +42,7 @@ def main(argv=None) -> int:
     for name in args.experiments:
         exp = load_experiment(resolve_experiment(name))
         (case, outcome), cpu_a, wall_a = _timed(partial(diagnose, exp))
+        units = parameter_units(exp) if exp.kind == "driven" else {}
         chosen = outcome.chosen if outcome.verdict == "explained" else None
         if chosen is None:
             print(f"| {name} | {outcome.verdict} | 0 | {cpu_a:.1f} | – | – | – |")
@@ -50,7 +55,7 @@ def main(argv=None) -> int:
                 case.refit,
                 chosen.result,
                 exp.refit,
-                {},
+                units,
             )
         )
         print(
@@ -59,7 +64,7 @@ def main(argv=None) -> int:
             flush=True,
         )
         for entry in entries["parameters"]:  # the intervals themselves, as the CLI prints them
-            print(f"    {entry['role']}: {interval_text(entry, {})} {entry.get('why', '')}")
+            print(f"    {entry['role']}: {interval_text(entry, units)} {entry.get('why', '')}")
     return 0
 
 

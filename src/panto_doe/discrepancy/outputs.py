@@ -328,7 +328,9 @@ def parameter_tables(summary: dict) -> str:
     corr = summary["parameter_correlation"]
     head = "".join(f"<th>{html.escape(n)}</th>" for n in corr["names"])
     matrix = "".join(
-        f"<tr><th>{html.escape(n)}</th>" + "".join(f"<td class=n>{c:.3f}</td>" for c in row)
+        f"<tr><th>{html.escape(n)}</th>"
+        + "".join(f"<td class=n>{c:.3f}</td>" for c in row)
+        + "</tr>"
         for n, row in zip(corr["names"], corr["matrix"], strict=True)
     )
     return (
