@@ -60,6 +60,12 @@ RELATIVE_STEP = 1e-3
 #: died out (Geyer's initial positive sequence): the window's weights are then ≥ 2/3 over
 #: the correlated lags (an AR(1) of τ_int 19 is under-read by ≈ 4 % in variance).
 WINDOW_PER_CORRELATION_LAG = 3
+#: An eigenvalue of JᵀJ (scaled parameters) below this share of the largest is a direction
+#: the record does not fix: its sensitivity is under 10⁻⁶ of the largest, the accuracy of
+#: the central differences (step 10⁻³, error ∝ step²).
+UNFIXED_EIGENVALUE = 1e-12
+#: A parameter is involved in such a direction when its component there exceeds this.
+UNFIXED_SHARE = 1e-3
 #: Roles of a fitted parameter (:attr:`ParameterInterval.role`).
 EFFECT, REFIT, NUISANCE = "effect", "refit", "nuisance"
 
@@ -168,18 +174,22 @@ def covariance(
     """Sandwich covariance A⁻¹ B A⁻¹ of the module docstring, channels independent.
 
     Computed in the parameters divided by ``scale`` (their typical sizes, as the fit scales
-    them), so that the inverse is not set by the units (k3 in N/m³ beside a mass in kg).
+    them), so that the inverse is not set by the units (k3 in N/m³ beside a mass in kg). A
+    direction the record does not fix (:data:`UNFIXED_EIGENVALUE` of A) gives every
+    parameter it involves an infinite variance.
     """
     channels = np.unique(problem.channel)
     weight = 1.0 / problem.sigma[np.searchsorted(channels, problem.channel)]
     r, g = residual * weight, jac * weight[:, None] * scale
-    bread = g.T @ g
+    lam, vec = np.linalg.eigh(g.T @ g)
+    fixed = lam > UNFIXED_EIGENVALUE * max(float(lam[-1]), 1e-300)
+    inv = (vec[:, fixed] / lam[fixed]) @ vec[:, fixed].T
     filling = sum(meat(r[problem.channel == c], g[problem.channel == c]) for c in channels)
-    try:  # a true inverse: a direction the record does not fix gets a huge variance
-        inv = np.linalg.inv(bread)
-    except np.linalg.LinAlgError:  # exactly collinear columns: nothing is fixed reliably
-        return np.full(bread.shape, np.inf)
-    return (inv @ filling @ inv) * np.outer(scale, scale)
+    cov = (inv @ filling @ inv) * np.outer(scale, scale)
+    unfixed = np.any(np.abs(vec[:, ~fixed]) > UNFIXED_SHARE, axis=1)
+    bad = unfixed | ~(np.diag(cov) > 0.0)  # numerically negative: nothing is fixed either
+    cov[bad, :] = cov[:, bad] = np.inf
+    return cov
 
 
 def _why_not(spec: ParamSpec, lo: float, hi: float, tested: bool, partners: list[str]) -> str:
@@ -208,7 +218,7 @@ def parameter_intervals(
     """
     jac = jacobian(problem, specs, result.values)
     cov = covariance(problem, result.residual, jac, np.array([s.scale for s in specs]))
-    sd = np.sqrt(np.clip(np.nan_to_num(np.diag(cov), nan=np.inf), 0.0, None))
+    sd = np.sqrt(np.diag(cov))
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = np.nan_to_num(cov / np.outer(sd, sd))
     np.fill_diagonal(corr, 1.0)
