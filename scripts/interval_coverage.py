@@ -130,6 +130,7 @@ def table(rows: list[dict]) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=6)
+    ap.add_argument("--first-seed", type=int, default=0, help="a cell's seeds from this one")
     ap.add_argument("--method", default="output_error")
     ap.add_argument("--fs", type=float, default=50.0, help="sampling rate [Hz]")
     ap.add_argument("--rho", type=float, default=0.8, help="AR(1) coefficient of the noise")
@@ -144,7 +145,7 @@ def main(argv=None) -> int:
     effects = [e for e in args.effects.split(",") if e]
     cases = [
         (e, 7000 + 100 * EFFECTS.index(e) + s, args.method, args.fs, args.rho)
-        for s in range(args.seeds)
+        for s in range(args.first_seed, args.first_seed + args.seeds)
         for e in effects
     ]
     rows: list[dict] = []
