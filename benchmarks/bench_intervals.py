@@ -4,7 +4,7 @@ For each shipped experiment: the workflow's decision part (``diagnose``: every c
 fitted, the verdict) and then the intervals of the chosen explanation
 (:func:`panto_doe.discrepancy.intervals.summary_entries`), each timed in CPU seconds of this
 process (the machine is shared: CPU time is what the work costs) and in wall seconds, and
-their ratio. The issue's target: intervals ≤ 20 % of the analysis.
+their ratio. The target: intervals ≤ 20 % of the analysis.
 
     python benchmarks/bench_intervals.py free_decay_friction silverbox
 

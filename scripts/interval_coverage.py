@@ -14,7 +14,7 @@ it against the value.
     python scripts/interval_coverage.py --seeds 6 --method output_error --fs 50 --csv C
     python scripts/interval_coverage.py --merge C        # the table of a CSV
 
-Pass (the issue's targets): ≥ 90 % of the intervals contain the true value, and the
+Pass (the targets): ≥ 90 % of the intervals contain the true value, and the
 median width is ≤ 20 % of the value in every cell.
 """
 

@@ -123,12 +123,14 @@ def noise_std(y: np.ndarray) -> float:
     return max(mad / 0.6745 / np.sqrt(70.0), floor)
 
 
-def effective_sample_size(residual: np.ndarray) -> float:
-    """n / τ_int with Geyer's initial positive sequence estimate of τ_int (≥ 1)."""
+def initial_positive_sequence(residual: np.ndarray) -> tuple[float, int]:
+    """Geyer's initial positive sequence of the residual's autocorrelation: (τ_int ≥ 1, the
+    lag where it ends — the first pair of lags whose sum is not positive — ≥ 1); (1, 1) for
+    fewer than 4 samples or a zero residual."""
     r = np.asarray(residual, float) - np.mean(residual)
     n = r.size
     if n < 4 or not np.any(r):
-        return float(n)
+        return 1.0, 1
     f = np.fft.rfft(r, 2 * n)
     acov = np.fft.irfft(f * np.conj(f))[:n] / n
     rho = acov / acov[0]
@@ -136,9 +138,14 @@ def effective_sample_size(residual: np.ndarray) -> float:
     for m in range(n // 2):
         pair = rho[2 * m] + rho[2 * m + 1]
         if pair <= 0:
-            break
+            return max(tau, 1.0), max(2 * m, 1)
         tau += 2.0 * pair
-    return float(n / max(tau, 1.0))
+    return max(tau, 1.0), n // 2
+
+
+def effective_sample_size(residual: np.ndarray) -> float:
+    """n / τ_int with Geyer's initial positive sequence estimate of τ_int (≥ 1)."""
+    return float(np.size(residual) / initial_positive_sequence(residual)[0])
 
 
 @dataclass

@@ -43,14 +43,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from panto_doe.discrepancy.effects import ParamSpec
-from panto_doe.discrepancy.fitting import FitResult, Problem, evaluate
+from panto_doe.discrepancy.fitting import (
+    FitResult,
+    Problem,
+    evaluate,
+    initial_positive_sequence,
+)
 from panto_doe.units import unit_of
 
 #: Two-sided 95 % quantile of the normal distribution, scipy.stats.norm.ppf(0.975)
 #: (asymptotic interval; written out: scipy.stats costs half a second to import).
 Z95 = 1.959963984540054
-#: A pair correlated beyond this cannot be told apart from the record (the issue's rule:
-#: the data fix only a combination of the two).
+#: A pair correlated beyond this cannot be told apart from the record (it fixes only a
+#: combination of the two).
 MAX_CORRELATION = 0.95
 #: Central-difference step as a share of max(scale, |value|): the fit's own step
 #: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps would
@@ -108,24 +113,10 @@ class Uncertainty:
     correlation: np.ndarray
 
 
-def correlation_lag(residual: np.ndarray) -> int:
-    """Lag where the autocorrelation of ``residual`` has died out: the end of Geyer's initial
-    positive sequence (the first pair of lags whose sum is not positive), ≥ 1."""
-    r = np.asarray(residual, float) - np.mean(residual)
-    n = r.size
-    if n < 4 or not np.any(r):
-        return 1
-    f = np.fft.rfft(r, 2 * n)
-    acov = np.fft.irfft(f * np.conj(f))[:n]
-    for m in range(n // 2):
-        if acov[2 * m] + acov[2 * m + 1] <= 0:
-            return max(2 * m, 1)
-    return n // 2
-
-
 def lag_window(n: int, corr_lag: int) -> np.ndarray:
     """Bartlett weights w_h, h = 0 … H−1, H = :data:`WINDOW_PER_CORRELATION_LAG` × the
-    correlation lag (at most n/2); Bartlett keeps the estimate positive semi-definite."""
+    correlation lag (where Geyer's initial positive sequence ends; H at most n/2); Bartlett
+    keeps the estimate positive semi-definite."""
     length = int(min(WINDOW_PER_CORRELATION_LAG * corr_lag + 1, max(n // 2, 1)))
     return 1.0 - np.arange(length) / length
 
@@ -144,7 +135,7 @@ def meat(residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
     """B = Σ_{|h|<H} w_h γ̂(h) Σ_t g_t g_{t+h}ᵀ of one channel (weighted residual and
     Jacobian, samples in rows), with the lag window of :func:`lag_window`."""
     n, k = jac.shape
-    w = lag_window(n, correlation_lag(residual))
+    w = lag_window(n, initial_positive_sequence(residual)[1])
     r = residual - np.mean(residual)
     gamma = _cross(r[:, None], r[:, None], w.size)[:, 0, 0] / n
     s = _cross(jac, jac, w.size)
