@@ -41,9 +41,9 @@ import pandas as pd
 import statsmodels.formula.api as smf
 from statsmodels.stats.anova import anova_lm
 
-from panto_doe.doe.analysis.effects import EffectsResult
 from panto_doe.doe.analysis.lenth import LenthResult, lenth
 from panto_doe.doe.analysis.terms import term_factors, term_order
+from panto_doe.doe.analysis.two_level_effects import EffectsResult
 from panto_doe.errors import InputError
 
 Pooling = Literal["auto", "none", "order", "lenth"]
@@ -176,7 +176,7 @@ def lack_of_fit_rows(
     x: pd.DataFrame, y: pd.Series, ss_resid: float, df_resid: float
 ) -> list[list[float | str]]:
     """``Lack of fit`` and ``Pure error`` rows when some factor settings are replicated."""
-    from scipy import stats  # deferred: scipy.stats is ~0.9 s of every command's start-up
+    from scipy import stats  # deferred: scipy.stats is slow to import
 
     groups = y.groupby([x[c] for c in x.columns])
     ss_pe = float(groups.apply(lambda g: np.sum((g - g.mean()) ** 2)).sum())
@@ -213,7 +213,7 @@ def factorial_anova(
     Parameters
     ----------
     effects
-        Result of :func:`~panto_doe.doe.analysis.effects.factorial_effects`.
+        Result of :func:`~panto_doe.doe.analysis.two_level_effects.factorial_effects`.
     pooling
         ``"auto"``, ``"none"``, ``"order"`` or ``"lenth"`` (see the module docstring).
     pool_order

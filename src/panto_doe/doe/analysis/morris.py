@@ -1,5 +1,5 @@
 """Morris's elementary-effects statistics of a response from a Morris sample
-(:mod:`panto_doe.doe.designs.morris`), computed by SALib (``SALib.analyze.morris``) with
+(:mod:`panto_doe.doe.designs.morris_design`), computed by SALib (``SALib.analyze.morris``) with
 the problem the sample was drawn from.
 
 μ* is the mean absolute elementary effect of a factor (its overall influence, in units of
@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from panto_doe.doe.designs.morris import morris_runs
+from panto_doe.doe.designs.morris_design import morris_runs
 from panto_doe.doe.designs.salib_problem import CONF_LEVEL, PROBLEM_KEY, RESAMPLES, ordered_runs
 
 #: Columns of ``sensitivity.csv`` of a Morris sample.
@@ -45,7 +45,7 @@ def morris_indices(
     problem = dict(info[PROBLEM_KEY])
     n_runs = morris_runs(int(problem["num_vars"]), int(info["trajectories"]))
     x, y = ordered_runs(data, problem, response, n_runs, "a Morris analysis", source)
-    from SALib.analyze import morris  # deferred: SALib loads scipy.stats and pandas (~2 s CPU)
+    from SALib.analyze import morris  # deferred: SALib loads scipy.stats and pandas
 
     result = morris.analyze(
         problem,

@@ -27,8 +27,8 @@ from panto_doe.doe.designs import (
 from panto_doe.doe.designs.definitive_screening import DEFINITIVE_SCREENING
 from panto_doe.doe.designs.design import Design, DesignType, OptionsProblem
 from panto_doe.doe.designs.fractional_factorial import minimum_aberration_generators
-from panto_doe.doe.designs.morris import MORRIS
-from panto_doe.doe.designs.sobol import SOBOL
+from panto_doe.doe.designs.morris_design import MORRIS
+from panto_doe.doe.designs.sobol_design import SOBOL
 from panto_doe.doe.factors import Factor
 from panto_doe.errors import InputError
 from panto_doe.schema_base import NAME_PATTERN, StrictModel
@@ -161,7 +161,7 @@ def _box_behnken_points(levels: Sequence[int], options: BoxBehnkenOptions) -> in
     """Runs of pydoe's Box–Behnken design: a 2² block on every pair of factors
     (2k(k − 1) runs), or Box and Behnken's smaller published design for 6–16, plus the
     centre points."""
-    import pydoe  # deferred: pydoe imports scipy.stats (~0.8 s of every command's start-up)
+    import pydoe  # deferred: pydoe imports scipy.stats (slow to import)
 
     k = len(levels)
     pairs = 2 * k * (k - 1)
