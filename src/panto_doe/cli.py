@@ -399,6 +399,12 @@ def build_parser() -> argparse.ArgumentParser:
         "experiment", help="experiment YAML file, or the name of a shipped example experiment"
     )
     discrepancy.add_argument("--out", required=True, help="output folder")
+    discrepancy.add_argument(
+        "--no-intervals",
+        dest="intervals",
+        action="store_false",
+        help="skip the 95 %% intervals and correlations of the fitted parameters",
+    )
 
     listing = command(
         "list",
@@ -696,7 +702,9 @@ def _discrepancy(args: argparse.Namespace) -> int:
     from panto_doe.discrepancy import run_discrepancy  # deferred: loads the model (Exudyn)
 
     quiet = bool(args.quiet)
-    summary = run_discrepancy(resolve_experiment(args.experiment), output_folder(args.out))
+    summary = run_discrepancy(
+        resolve_experiment(args.experiment), output_folder(args.out), args.intervals
+    )
     named = summary.get("named_effect")
     _say(
         quiet,
@@ -706,6 +714,13 @@ def _discrepancy(args: argparse.Namespace) -> int:
         f"{summary['gap_after']:.4g}, raw nrmse {summary['gap_before_raw']:.4g} → "
         f"{summary['gap_after_raw']:.4g}; results in {args.out}",
     )
+    if summary.get("parameters"):
+        from panto_doe.discrepancy.outputs import interval_text  # deferred: matplotlib
+
+        units = summary.get("parameter_units", {})
+        for entry in summary["parameters"]:
+            if entry["role"] != "nuisance":  # sensor bias, initial state: in the report
+                _say(quiet, f"  {entry['role']}: {interval_text(entry, units)}")
     if summary.get("validation_gap"):
         v = summary["validation_gap"]
         _say(

@@ -138,27 +138,39 @@ def noise_std(y: np.ndarray) -> float:
     return max(mad / 0.6745 / np.sqrt(70.0), floor)
 
 
-def effective_sample_size(residual: np.ndarray) -> float:
-    """n / τ_int with Geyer's initial positive sequence estimate of τ_int (≥ 1)."""
+def initial_positive_sequence(residual: np.ndarray) -> tuple[float, int]:
+    """Geyer's initial positive sequence of the residual's autocorrelation: (τ_int ≥ 1, the
+    lag where it ends — the first pair of lags whose sum is not positive — ≥ 1); (1, 1) for
+    fewer than 4 samples or a zero residual."""
     r = np.asarray(residual, float) - np.mean(residual)
     n = r.size
     if n < 4 or not np.any(r):
-        return float(n)
+        return 1.0, 1
     f = np.fft.rfft(r, 2 * n)
     acov = np.fft.irfft(f * np.conj(f))[:n] / n
-    return float(n / integrated_time(acov / acov[0]))
+    return _sequence(acov / acov[0])
 
 
 def integrated_time(rho: np.ndarray) -> float:
     """τ_int (≥ 1) of an autocorrelation ``rho`` (lags 0, 1, …) by Geyer's initial positive
     sequence: ``−1 + 2 Σ (ρ₂ₘ + ρ₂ₘ₊₁)`` over the pairs before the first non-positive one."""
+    return _sequence(rho)[0]
+
+
+def _sequence(rho: np.ndarray) -> tuple[float, int]:
+    """(τ_int ≥ 1, the lag where the initial positive sequence ends ≥ 1) of ``rho``."""
     tau = -1.0
     for m in range(rho.size // 2):
         pair = rho[2 * m] + rho[2 * m + 1]
         if pair <= 0:
-            break
+            return max(tau, 1.0), max(2 * m, 1)
         tau += 2.0 * pair
-    return float(max(tau, 1.0))
+    return max(tau, 1.0), max(rho.size // 2, 1)
+
+
+def effective_sample_size(residual: np.ndarray) -> float:
+    """n / τ_int with Geyer's initial positive sequence estimate of τ_int (≥ 1)."""
+    return float(np.size(residual) / initial_positive_sequence(residual)[0])
 
 
 @dataclass
