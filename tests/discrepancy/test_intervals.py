@@ -193,7 +193,10 @@ def test_the_workflow_writes_intervals_and_skips_them_on_request(tmp_path: Path)
     path = _driven_experiment(tmp_path)
     summary = run_discrepancy(path, tmp_path / "with")
     assert summary["named_effect"] == "progressive_stiffness"
-    k3, mass = summary["parameters"]
+    # the effect's and the refit's parameters first; the nuisance (the force channel's bias
+    # and timing the inverse-dynamics fit refits) after them
+    k3, mass, *nuisance = summary["parameters"]
+    assert {p["role"] for p in nuisance} <= {"nuisance"}
     assert (k3["name"], k3["role"], k3["unit"]) == (
         "progressive_stiffness_N_per_m3",
         "effect",
@@ -203,7 +206,8 @@ def test_the_workflow_writes_intervals_and_skips_them_on_request(tmp_path: Path)
     assert mass["ci95"][0] <= 2.0 <= mass["ci95"][1]
     written = json.loads((tmp_path / "with" / "discrepancy.json").read_text())
     assert written["parameters"][0]["ci95"] == k3["ci95"]
-    assert written["parameter_correlation"]["names"] == [k3["name"], "mass_kg"]
+    names = written["parameter_correlation"]["names"]
+    assert names == [k3["name"], "mass_kg", *(p["name"] for p in nuisance)]
     page = (tmp_path / "with" / "report.html").read_text()
     assert "Fitted parameters: 95 % intervals" in page and "(95 %: " in page
     skipped = run_discrepancy(path, tmp_path / "without", intervals=False)
