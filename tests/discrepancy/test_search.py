@@ -12,9 +12,11 @@ import numpy as np
 from panto_doe.discrepancy.effects import Effect, ParamSpec
 from panto_doe.discrepancy.fitting import Problem, evaluate, fit
 from panto_doe.discrepancy.search import (
+    DELTA_BIC_MARGIN,
     Candidate,
     _converge_single,
     _partners_pay,
+    _plausible_best,
     delta_bic,
     search,
 )
@@ -226,3 +228,26 @@ def test_coloured_noise_far_above_its_estimate_stays_nothing_missing():
         coloured[i] = 0.9 * coloured[i - 1] + np.sqrt(1 - 0.9**2) * white[i]
     outcome = _unpaid_outcome(coloured)
     assert outcome.verdict == "nothing_missing"
+
+
+def _scored(name: str, effects: tuple[Effect, ...], dbic: float, objection: str = ""):
+    null = evaluate(_problem(a=0.0, b=0.0), {}, 0)
+    return Candidate(name, effects, null, dbic, 0.0, "missing_physics", objection=objection)
+
+
+def test_an_implausible_best_blocks_a_plausible_rival_unless_it_degenerates_to_it():
+    """An implausible fit that beats the plausible one by the ΔBIC margin leaves the gap
+    unexplained — unless, where it is implausible, it is the plausible effect itself (a
+    Stribeck curve the record never sees fall is a constant friction)."""
+    a_like = Effect("a_curve", ("toy",), A.params, "a with a shape", degenerates_to="a_effect")
+    other = Effect("c_effect", ("toy",), A.params, "c")
+    plausible = _scored("a", (A,), -100.0)
+    degenerate = _scored("a_curve", (a_like,), -100.0 - 4 * DELTA_BIC_MARGIN, "flat here")
+    blocker = _scored("c", (other,), -100.0 - 4 * DELTA_BIC_MARGIN, "too large")
+    chosen, notes = _plausible_best([degenerate, plausible])
+    assert chosen is plausible and "within the record it is a" in notes[0]
+    assert _plausible_best([blocker, plausible]) is None
+    pair_form = _scored("a_curve+b", (a_like, B), -200.0, "flat here")
+    pair = _scored("a+b", (A, B), -150.0)
+    assert _plausible_best([pair_form, pair])[0] is pair
+    assert _plausible_best([pair_form, plausible]) is None  # degenerates to a+b, not to a

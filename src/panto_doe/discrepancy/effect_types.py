@@ -38,6 +38,9 @@ class Effect:
     parameters are no fields of the rig's suspension brings its own force term:
     ``velocity_force(values, zdot)`` [N], a function of the velocity only (the fast rig
     tabulates it with the dissipative part of the law, :mod:`.rig_fast`).
+    ``degenerates_to`` names the nested effect this one reduces to where its plausibility
+    check objects (a Stribeck curve the record never sees fall is a constant friction):
+    set aside there, it is no evidence against that effect.
     """
 
     name: str
@@ -48,6 +51,7 @@ class Effect:
     presence: str | None = None
     seeds: tuple[dict[str, float], ...] = ()
     velocity_force: Callable[[dict[str, float], np.ndarray], np.ndarray] | None = None
+    degenerates_to: str = ""
 
     @property
     def names(self) -> tuple[str, ...]:

@@ -536,14 +536,26 @@ def _nothing_missing(problem: Problem, null: FitResult, candidates, notes=None) 
 
 def _plausible_best(ranked: list[Candidate]) -> tuple[Candidate, list[str]] | None:
     """The best candidate with plausible values, unless an implausible one beats it by the
-    ΔBIC margin (the data then prefer a description no real mechanism has: None)."""
+    ΔBIC margin (the data then prefer a description no real mechanism has: None) — except
+    an implausible one that degenerates to the plausible one where it is implausible
+    (``Effect.degenerates_to``: the same mechanism with a parameter the record cannot fix)."""
     best = ranked[0]
     if not best.objection:
         return best, []
     alt = next((c for c in ranked if not c.objection), None)
-    if alt is None or alt.delta_bic - best.delta_bic >= DELTA_BIC_MARGIN:
+    if alt is None:
         return None
-    return alt, [f"{best.name} set aside (implausible: {best.objection})"]
+    note = f"{best.name} set aside (implausible: {best.objection})"
+    if _degenerate_form(best) == {e.name for e in alt.effects}:
+        return alt, [f"{note}; within the record it is {alt.name}"]
+    if alt.delta_bic - best.delta_bic >= DELTA_BIC_MARGIN:
+        return None
+    return alt, [note]
+
+
+def _degenerate_form(c: Candidate) -> set[str]:
+    """The effects ``c`` reduces to where its implausible effects degenerate."""
+    return {e.degenerates_to or e.name for e in c.effects}
 
 
 def _decide(problem, null, candidates, refit, null_start, opt: Settings) -> SearchOutcome:

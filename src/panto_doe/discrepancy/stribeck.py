@@ -51,4 +51,5 @@ STRIBECK = Effect(
     "Stribeck friction: breakaway force above Coulomb's at low speed",
     seeds=tuple({EXCESS: f, VELOCITY: v} for f in (0.1, 0.5) for v in (2e-3, 1e-2)),
     velocity_force=stribeck_force,
+    degenerates_to="friction",  # v_S beyond the record's speeds: F + F_S, a constant friction
 )
