@@ -158,6 +158,11 @@ def scenarios(kind: str, n_seeds: int, offset: int = 0) -> list[tuple[str, str, 
     return out
 
 
+#: the measurement-chain effect (discrepancy.measurement) each out-of-library sensor error
+#: of synthetic.OUT_OF_LIBRARY is, now that the chain is in the library
+SENSOR_CHAIN_NAME = {"sensor_delay": "sensor_delay", "low_pass": "sensor_lowpass"}
+
+
 def _hidden_values(experiment: Path) -> dict[str, float]:
     """The hidden parameter values of a synthetic record (its ``.truth.yaml``: a line
     test's ``values``, a rig's ``hidden.values``)."""
@@ -213,8 +218,8 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
         ok = outcome.verdict == "unexplained" and structure.structured
     elif group == "pair":
         ok = named is not None and set(named.split("+")) == set(label.split("+"))
-    else:
-        ok = outcome.verdict != "explained"
+    else:  # hidden in the sensor: not explained, or named as the chain effect it is
+        ok = outcome.verdict != "explained" or named == SENSOR_CHAIN_NAME.get(label)
     best = outcome.chosen
     return {
         "kind": scenario.kind,

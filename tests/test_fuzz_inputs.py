@@ -214,7 +214,7 @@ EXPERIMENT_FIELDS = [
 ] + [(key, None) for key in EXPERIMENT_DOC]  # fmt: skip
 
 
-def _fake_workflow(experiment: Path, _out: Path) -> dict:
+def _fake_workflow(experiment: Path, _out: Path, intervals: bool = True) -> dict:
     """The workflow up to its first heavy step: loading and checking the experiment."""
     load_experiment(experiment)
     gaps = ("gap_before", "gap_after", "gap_before_raw", "gap_after_raw")

@@ -703,7 +703,7 @@ def _discrepancy(args: argparse.Namespace) -> int:
 
     quiet = bool(args.quiet)
     summary = run_discrepancy(
-        resolve_experiment(args.experiment), output_folder(args.out), args.intervals
+        resolve_experiment(args.experiment), output_folder(args.out), intervals=args.intervals
     )
     named = summary.get("named_effect")
     _say(
