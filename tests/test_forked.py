@@ -64,7 +64,10 @@ def test_ctrl_c_stops_the_parent_and_the_children_print_no_traceback(tmp_path) -
         "import pathlib, signal, sys, time\n"
         "from panto_doe.forked import map_forked\n"
         # as in a terminal: a background job of a non-interactive shell (CI) inherits
-        # Ctrl-C ignored, and Python then installs no KeyboardInterrupt handler
+        # Ctrl-C ignored, and Python then installs no KeyboardInterrupt handler; a process
+        # started from a thread or worker that blocks SIGINT inherits the block (the
+        # disposition of a foreground job, as tests/doe/test_runner_resume.py's batch)
+        "signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})\n"
         "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "def work(item):\n"
         "    pathlib.Path(sys.argv[1], str(item)).touch()\n"
