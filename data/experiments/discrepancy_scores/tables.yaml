@@ -1,4 +1,7 @@
+current_driven_inverse_dynamics.csv: python scripts/score_tables.py run --tables driven_inverse_dynamics
 current_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
+fresh_driven_inverse_dynamics.csv: python scripts/score_tables.py run --tables driven_inverse_dynamics
+  --fresh --seeds 2 --controls 4
 fresh_driven_output_error_500Hz.csv: python scripts/score_tables.py run --tables driven_output_error_500Hz
   --fresh --seeds 1 --controls 2
 fresh_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
