@@ -96,6 +96,15 @@ def test_cutoff_is_the_band_ahead_of_the_contact_with_margin():
     assert fe_modal.cutoff_hz(CP, 130.0, 20.0) == math.inf  # faster than the waves
 
 
+def test_wake_cutoff_is_the_band_the_leading_pantograph_leaves_behind():
+    # a trailing pantograph: the leading one's force matters up to 20 (c + v)/(c - v) Hz,
+    # at 300 km/h 20 · 205.05 / 38.38 = 106.8 Hz; the cut-off of that band is 109.09 Hz
+    # times the same factor 5.342: 582.8 Hz (at 250 km/h 80.10 · 3.657 = 292.9 Hz)
+    assert fe_modal.wake_cutoff_hz(CP, 300 / 3.6, 20.0) == pytest.approx(582.8, abs=0.1)
+    assert fe_modal.wake_cutoff_hz(CP, 250 / 3.6, 20.0) == pytest.approx(292.9, abs=0.1)
+    assert fe_modal.wake_cutoff_hz(CP, 300 / 3.6, 0.0) == math.inf
+
+
 def test_compiled_laws_are_the_full_lines():
     # the kernel's dropper ramp and Hermite functions are the ones the full line uses
     w = fe.DROPPER_SMOOTHING_M
@@ -103,6 +112,16 @@ def test_compiled_laws_are_the_full_lines():
         assert modal_steps.smooth_ramp(x, w) == pytest.approx(float(smooth_ramp(NUMPY_MATH, x, w)))
     for xi in np.linspace(0.0, 1.0, 11):
         np.testing.assert_allclose(modal_steps.hermite(xi, 0.5), fe.hermite(xi, 0.5), atol=1e-15)
+
+
+def test_a_dropper_is_slack_exactly_where_it_carries_no_tension():
+    # the slack count of both lines (fe.dropper_slack) is the zero-force region of the law
+    # both use: a dropper inside the smoothing ramp still carries tension, not slack
+    w = fe.DROPPER_SMOOTHING_M
+    stretch = np.linspace(-3 * w, 3 * w, 601)
+    force = np.array([float(smooth_ramp(NUMPY_MATH, s, w)) for s in stretch])
+    np.testing.assert_array_equal(fe.dropper_slack(stretch), force == 0.0)
+    assert not fe.dropper_slack(-0.5 * w)  # grazing: stretched below zero, still in tension
 
 
 def test_step_coefficients_are_the_exact_solution_of_an_undamped_mode():
@@ -162,7 +181,7 @@ def _slack_droppers(params, run) -> tuple[dict, np.ndarray]:
             series = SensorSeries(mbs, model.sensors)
             q = np.stack([series(f"dropper_{n}")[:, 1:] for n in design.dropper_nodes], axis=1)
             length = cp.encumbrance_m + q[:, :, fe.MW_W] - q[:, :, fe.CW_W]
-            return ts, length - design.dropper_unstretched_m <= 0.0
+            return ts, fe.dropper_slack(length - design.dropper_unstretched_m)
         (stepper,) = [k for k in model.keep_alive if isinstance(k, fe_modal._ModalStepper)]
         slack = np.zeros((len(ts["time_s"]), len(design.dropper_nodes)), dtype=bool)
         for row, step in enumerate(stepper.steps_at(np.asarray(ts["time_s"]))):
@@ -175,9 +194,12 @@ def _slack_droppers(params, run) -> tuple[dict, np.ndarray]:
 _RUNS: dict[tuple[str, float], tuple[dict, np.ndarray]] = {}
 
 
-def _run(params, speed_kmh: float, trailing_m: tuple[float, ...] = ()) -> RunConditions:
-    """The EN 50318 reference run (10 spans, 0-20 Hz) at the line's own verified step."""
-    step = verified_step_s(params.catenary_kind, BAND_HZ)
+def _run(
+    params, speed_kmh: float, trailing_m: tuple[float, ...] = (), step_band_hz: float = BAND_HZ
+) -> RunConditions:
+    """The EN 50318 reference run (10 spans, 0-20 Hz) at the line's own step verified for
+    ``step_band_hz``."""
+    step = verified_step_s(params.catenary_kind, step_band_hz)
     return RunConditions.from_dict(
         {"speed_kmh": speed_kmh, "n_spans": 10, "time_step_s": step, "lowpass_hz": BAND_HZ,
          "time_limit_s": WALL_LIMIT_S, "trailing_pantographs_m": list(trailing_m)}
@@ -224,16 +246,16 @@ def test_en50318_reference_agrees_with_the_full_line(speed_kmh):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="missed target (docs/fe_modal.md): each pantograph's actual minimum is 1.55 % "
-    "(leading) and 3.05 % (trailing) off the full line's, the other statistics within 1 %",
-)
 def test_double_pantograph_agrees_with_the_full_line():
     # the EN 50318 reference at 300 km/h with a second pantograph 200 m behind the first
     # (two pantographs of one train; the trailing one meets the line the leading one left
-    # oscillating): each contact point's statistics
-    results = [simulate(p, _run(p, 300.0, (200.0,))).metrics for p in (PARAMS, MODAL)]
+    # oscillating): each contact point's statistics. The reduced line keeps the modes up to
+    # the wake cut-off (fe_modal.wake_cutoff_hz: 583 Hz, 2 600 of the 2 640), so it runs at
+    # the step verified for every mode (the unfiltered row); the leading one's force matters
+    # up to 20 Hz (c + v)/(c - v) = 107 Hz, which the band's 1e-3 s resolves in 9 steps
+    full = simulate(PARAMS, _run(PARAMS, 300.0, (200.0,))).metrics
+    reduced = simulate(MODAL, _run(MODAL, 300.0, (200.0,), step_band_hz=0.0)).metrics
+    results = [full, reduced]
     names = [k for k in results[0] if k not in ("total",) and isinstance(results[0][k], dict)]
     assert len(names) == 2
     for name in names:
@@ -241,14 +263,10 @@ def test_double_pantograph_agrees_with_the_full_line():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="missed target (docs/fe_modal.md): the same 64 droppers go slack on both lines, "
-    "but at most 5 at once on the reduced line against 4 on the full line",
-)
 def test_slack_droppers_agree_at_300kmh():
     # the EN 50318 reference at 300 km/h: droppers next to the contact go slack as the
-    # pantograph lifts the contact wire past them (its contact-force statistics: above)
+    # pantograph lifts the contact wire past them (its contact-force statistics: above);
+    # slack is carrying no tension (fe.dropper_slack), on both lines
     full_s, modal_s = _reference_run("fe", 300.0)[1], _reference_run("fe_modal", 300.0)[1]
     full_slack, modal_slack = full_s.any(axis=0), modal_s.any(axis=0)
     most = (full_s.sum(axis=1).max(), modal_s.sum(axis=1).max())

@@ -73,6 +73,13 @@ MIN_STEPS_PER_ELEMENT = 2  # a nominal element is crossed in >= 2 time steps (co
 SUPPORT_NODE_OFFSET_M = 0.1
 
 
+def dropper_slack(stretch_m: np.ndarray) -> np.ndarray:
+    """Which droppers are slack: those carrying no tension under the smoothed law, their
+    stretch at or below the ramp's lower edge (−``DROPPER_SMOOTHING_M``); inside the ramp a
+    dropper still carries some (a dropper grazing slack is not counted as slack)."""
+    return np.asarray(stretch_m) <= -DROPPER_SMOOTHING_M
+
+
 @dataclass(frozen=True)
 class FECatenary:
     """Parameter block of the finite-element simple catenary (see the module doc)."""

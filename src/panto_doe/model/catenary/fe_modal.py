@@ -17,7 +17,7 @@ droppers. Exudyn sees one penalty contact per contact point
 end, the penalty stiffness in series with the modes' one-step compliance there plus the
 residual flexibility the kept modes miss. Validity and its limits: docs/fe_modal.md.
 Columns: those of the full line (``contact_force_{name}_N``, ``uplift_at_support_{k}_m``)
-and ``slack_droppers`` (droppers slack at each sample).
+and ``slack_droppers`` (droppers slack at each sample, :func:`.fe.dropper_slack`).
 """
 
 from __future__ import annotations
@@ -75,6 +75,14 @@ class ModalLine:
         return self.shapes[nodes + fe.MW_W] - self.shapes[nodes + fe.CW_W]
 
 
+def _wave_speed_m_per_s(cp: fe.FECatenary) -> float:
+    """c = √(T/ρ) of the slower wire."""
+    return min(
+        math.sqrt(cp.contact_wire_tension_N / cp.contact_wire_mass_kg_per_m),
+        math.sqrt(cp.messenger_wire_tension_N / cp.messenger_wire_mass_kg_per_m),
+    )
+
+
 def cutoff_hz(cp: fe.FECatenary, speed_m_per_s: float, band_hz: float) -> float:
     """Cut-off of the kept modes: the band seen from the wire ahead of the contact, with margin.
 
@@ -83,13 +91,26 @@ def cutoff_hz(cp: fe.FECatenary, speed_m_per_s: float, band_hz: float) -> float:
     f c / (c − v): :data:`DOPPLER_MARGIN` times ``band_hz`` c / (c − v); infinite (every mode)
     for a raw band (0) or a speed at or above c.
     """
-    c = min(
-        math.sqrt(cp.contact_wire_tension_N / cp.contact_wire_mass_kg_per_m),
-        math.sqrt(cp.messenger_wire_tension_N / cp.messenger_wire_mass_kg_per_m),
-    )
+    c = _wave_speed_m_per_s(cp)
     if band_hz <= 0 or speed_m_per_s >= c:
         return math.inf
     return DOPPLER_MARGIN * band_hz * c / (c - speed_m_per_s)
+
+
+def wake_cutoff_hz(cp: fe.FECatenary, speed_m_per_s: float, band_hz: float) -> float:
+    """Cut-off of a line with a trailing pantograph: :func:`cutoff_hz` times (c + v)/(c − v).
+
+    The trailing pantograph overtakes the waves running ahead of it, so a wave of frequency
+    f on the wire is in its band when f (c − v)/c is: up to ``band_hz`` c/(c − v). Between
+    the pantographs such waves are the leading one's backward waves turned round at the
+    droppers and supports, which it left at f (c + v)/c in its own frame: up to ``band_hz``
+    (c + v)/(c − v). Its contact force at that frequency is set by the waves it leaves ahead
+    at c/(c − v) times it: the cut-off of :func:`cutoff_hz` for that band.
+    """
+    c = _wave_speed_m_per_s(cp)
+    if band_hz <= 0 or speed_m_per_s >= c:
+        return math.inf
+    return cutoff_hz(cp, speed_m_per_s, band_hz * (c + speed_m_per_s) / (c - speed_m_per_s))
 
 
 @lru_cache(maxsize=2)
@@ -230,7 +251,7 @@ class _ModalStepper:
         k = cp.dropper_stiffness_N_per_m
         # the linear backend (droppers as springs): the modes alone, nothing to add
         self.drops = np.ascontiguousarray(line.dropper_shapes * (b.backend != "linear"))
-        self.dropper = np.zeros((4, nd))
+        self.dropper = np.zeros((3, nd))
         self.dropper[0] = line.design.dropper_force_N / k
         self.law = np.array(
             [
@@ -277,10 +298,12 @@ class _ModalStepper:
             self.shapes, self.mesh, self.record,
         )  # fmt: skip
         if complete:
+            slack = np.flatnonzero(fe.dropper_slack(self.dropper[2]))
+            self.record[-1] = len(slack)
             self.times.append(t - self.h)
             self.rows.append(self.record.copy())
-            if self.record[-1]:
-                self.slack_at[len(self.times) - 1] = np.flatnonzero(self.dropper[2] <= 0.0)
+            if len(slack):
+                self.slack_at[len(self.times) - 1] = slack
         k_c = self.cp.contact_stiffness_N_per_m
         for i, c in enumerate(self.contacts):
             c.height_m, c.series = cs[i, k.HEIGHT], 1.0 / (1.0 + k_c * cs[i, k.COMPLIANCE])
@@ -317,7 +340,9 @@ def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnRe
     No element check on the step (the full line's): the modes are interpolated within an
     element by its Hermite functions, so a contact point may cross elements in one step.
     """
-    line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, b.run.lowpass_hz))
+    # a trailing pantograph (a contact behind the leading head) meets the leading one's wake
+    cutoff = wake_cutoff_hz if any(c.head_offset_m < 0 for c in contacts) else cutoff_hz
+    line = modal_line(cp, b.run.n_spans, cutoff(cp, b.run.speed_m_per_s, b.run.lowpass_hz))
     stepper = _ModalStepper(b, cp, line, len(contacts))
     stepper.contacts = [_Contact(c, b.run.speed_m_per_s, cp) for c in contacts]
     stepper.step(0.0, complete=False)  # heights and compliances at t = 0

@@ -14,7 +14,7 @@ Array layout (one array per role keeps the call's dispatch short):
 - ``modal`` (3 × modes): η, η̇ and the generalised force f at the last completed step;
 - ``coef`` (8 × modes): P₁₁, P₁₂, P₂₁, P₂₂, A₀, A₁, B₀, B₁;
 - ``drops`` (droppers × modes): each dropper's stretch per unit modal amplitude;
-- ``dropper`` (4 × droppers): rest stretch s₀, force at the last step, stretch, ever slack;
+- ``dropper`` (3 × droppers): rest stretch s₀, force at the last step, stretch;
 - ``law``: dropper stiffness, its damping given back, the ramp's half-width, the
   fixed-point tolerance [N];
 - ``contacts`` (contacts × :data:`CONTACT_FIELDS`), ``shapes`` (2 × contacts × modes: at
@@ -206,8 +206,8 @@ def advance(
     """One solver step of the modes.
 
     ``complete``: the modes are advanced over the step Exudyn has just solved and its end
-    recorded (``record``: the support rows' CW heights, then the slack count; ``dropper[3]``
-    flags every dropper ever slack). Then the contact points move to ``contacts[:, X_NEXT]``
+    recorded (``record``: the support rows' CW heights; its last entry, the slack count, is
+    the caller's). Then the contact points move to ``contacts[:, X_NEXT]``
     and get, for the step ahead, their free CW height (the contact forces falling to zero
     at the step's end) and their compliance: the modes' displacement per newton of
     step-end force, Σ φ² A₁, plus the residual flexibility. ``mesh``: (node positions,
@@ -216,14 +216,8 @@ def advance(
     mesh_x, cw_shapes, cw_static, residual, supports = mesh
     if complete:
         _complete(modal, coef, drops, dropper, law, contacts, shapes)
-        count = 0
-        for j in range(dropper.shape[1]):
-            if dropper[2, j] <= 0.0:
-                count += 1
-                dropper[3, j] = 1.0
         for r in range(supports.shape[0]):
             record[r] = _dot(supports[r], modal[0])
-        record[-1] = count
     _place(contacts, shapes, mesh_x, cw_shapes, cw_static, residual)
     _predict(modal, coef, contacts, shapes)
 
