@@ -250,9 +250,10 @@ def test_double_pantograph_agrees_with_the_full_line():
     # the EN 50318 reference at 300 km/h with a second pantograph 200 m behind the first
     # (two pantographs of one train; the trailing one meets the line the leading one left
     # oscillating): each contact point's statistics. The reduced line keeps the modes up to
-    # the wake cut-off (fe_modal.wake_cutoff_hz: 583 Hz, 2 600 of the 2 640), so it runs at
-    # the step verified for every mode (the unfiltered row); the leading one's force matters
-    # up to 20 Hz (c + v)/(c - v) = 107 Hz, which the band's 1e-3 s resolves in 9 steps
+    # the wake cut-off (fe_modal.wake_cutoff_hz: 583 Hz, 2 600 of the 2 640; with the dropper
+    # shapes the whole space), so it runs at the step verified for every mode (the
+    # unfiltered row); the leading one's force matters up to 20 (c + v)/(c - v) = 107 Hz,
+    # which the band's step (1e-3 s) resolves in 9 steps a period
     full = simulate(PARAMS, _run(PARAMS, 300.0, (200.0,))).metrics
     reduced = simulate(MODAL, _run(MODAL, 300.0, (200.0,), step_band_hz=0.0)).metrics
     results = [full, reduced]
