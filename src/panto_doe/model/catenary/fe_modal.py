@@ -3,9 +3,10 @@
 The same line, inputs and static design as :mod:`.fe` (the block's fields are those of
 ``model: fe``), held in the modes of its linear form: wires, steady arms, messenger supports
 and every dropper as a linear spring, anchors pinned. The modes (mass-normalised) are computed
-once per line with scipy (dense symmetric eigensolver); every mode up to :func:`cutoff_hz` is
-kept, with each dropper's static shape added (Rayleigh–Ritz); the coordinates η are the modal
-amplitudes of the motion about the static design, so the design is the equilibrium at η = 0.
+once per line with scipy (dense symmetric eigensolver); every mode up to :func:`cutoff_hz`
+(:func:`wake_cutoff_hz` with a trailing pantograph) is kept, with each dropper's static shape
+added (Rayleigh–Ritz); the coordinates η are the modal amplitudes of the motion about the
+static design, so the design is the equilibrium at η = 0.
 
 The modes stay outside Exudyn (:class:`_ModalStepper`, kernel :mod:`.modal_steps`): each is
 advanced exactly over a solver step for a generalised force linear over the step
