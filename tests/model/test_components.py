@@ -60,8 +60,8 @@ def test_double_pantograph_each_evaluated_under_its_own_head():
         assert m[name]["mean_N"] == pytest.approx(115.0, abs=3.0)  # static force, see above
     # evaluated under its own head, an uncoupled trailing pantograph would see exactly what
     # a single one sees over the same spans; it runs in the waves the leading one leaves
-    # and fluctuates more: measured
-    # 38.7 N against 30.7 N alone, asserted with a margin of 3 N
+    # and fluctuates more: measured on the reduced line
+    # 38.5 N against 30.8 N alone (the full line: 38.7 N, 30.7 N), asserted with a margin of 3 N
     single = simulate(REDUCED_FE_SET, RunConditions.from_dict({"speed_kmh": 250.0, "n_spans": 6}))
     assert m["p2_head"]["std_N"] > single.metrics["head"]["std_N"] + 3.0
     ts = result.timeseries
