@@ -23,14 +23,12 @@ SHORT = {"n_spans": 3, "eval_spans": (1, 2)}
 
 
 @pytest.mark.parametrize(
-    ("set_name", "kind", "speed_kmh"),
-    [("larsson_drugge_table1", "lumped", 220.0), ("en50318_2002_reference", "fe_modal", 250.0)],
-    ids=["WBL88 on the lumped line", "two-mass pantograph on the reduced FE line"],
+    ("set_name", "speed_kmh"),
+    [("larsson_drugge_table1", 220.0), ("en50318_2002_reference", 250.0)],
+    ids=["WBL88 on the lumped line", "two-mass pantograph on the FE line"],
 )
-def test_default_statistics_are_of_the_0_20_hz_force(
-    set_name: str, kind: str, speed_kmh: float
-) -> None:
-    parameters = load_parameter_set(set_name).with_catenary_kind(kind)
+def test_default_statistics_are_of_the_0_20_hz_force(set_name: str, speed_kmh: float) -> None:
+    parameters = load_parameter_set(set_name)
     result = simulate(parameters, RunConditions(speed_kmh=speed_kmh, **SHORT))
     span = parameters.catenary.span_length_m
     filtered = compute_metrics(result.columns, span, (1, 2), 20.0)

@@ -1,9 +1,4 @@
-"""Any pantograph on either catenary, and several pantographs on one FE line.
-
-The FE-line runs are on the reduced FE line (``fe_modal``): what they check — a pantograph
-kind on a line kind, each head evaluated under itself — is not the full line's own
-(tests/model/test_fe_modal.py holds the reduced line to the full one).
-"""
+"""Any pantograph on either catenary, and several pantographs on one FE line."""
 
 from __future__ import annotations
 
@@ -14,7 +9,6 @@ import pytest
 from panto_doe.model import RunConditions, load_parameter_set, simulate
 
 FE_SET = load_parameter_set("en50318_2002_reference")
-REDUCED_FE_SET = FE_SET.with_catenary_kind("fe_modal")
 WBL88_SET = load_parameter_set("larsson_drugge_table1")
 
 
@@ -29,8 +23,8 @@ def _swap_catenary(pantograph_set, catenary_set):
 
 
 def test_wbl88_on_the_fe_line_carries_its_static_and_aerodynamic_uplift():
-    params = _swap_catenary(WBL88_SET, REDUCED_FE_SET)
-    assert params.pantograph_kind == "wbl88" and params.catenary_kind == "fe_modal"
+    params = _swap_catenary(WBL88_SET, FE_SET)
+    assert params.pantograph_kind == "wbl88" and params.catenary_kind == "fe"
     result = simulate(params, RunConditions.from_dict({"speed_kmh": 200.0, "n_spans": 4}))
     expected = 50.0 + 0.00105 * 200.0**2  # the paper's Table 1: static + aerodynamic uplift
     # mean over two spans of a stiff-point-excited force: within 5 % (the window holds
@@ -53,16 +47,16 @@ def test_double_pantograph_each_evaluated_under_its_own_head():
     run = RunConditions.from_dict(
         {"speed_kmh": 250.0, "n_spans": 6, "trailing_pantographs_m": [100.0]}
     )
-    result = simulate(REDUCED_FE_SET, run)
+    result = simulate(FE_SET, run)
     m = result.metrics
     assert {"p1_head", "p2_head"} <= set(m)
     for name in ("p1_head", "p2_head"):
         assert m[name]["mean_N"] == pytest.approx(115.0, abs=3.0)  # static force, see above
     # evaluated under its own head, an uncoupled trailing pantograph would see exactly what
     # a single one sees over the same spans; it runs in the waves the leading one leaves
-    # and fluctuates more: measured on the reduced line
-    # 38.5 N against 30.8 N alone (the full line: 38.7 N, 30.7 N), asserted with a margin of 3 N
-    single = simulate(REDUCED_FE_SET, RunConditions.from_dict({"speed_kmh": 250.0, "n_spans": 6}))
+    # and fluctuates more: measured
+    # 38.7 N against 30.7 N alone, asserted with a margin of 3 N
+    single = simulate(FE_SET, RunConditions.from_dict({"speed_kmh": 250.0, "n_spans": 6}))
     assert m["p2_head"]["std_N"] > single.metrics["head"]["std_N"] + 3.0
     ts = result.timeseries
     assert (ts["contact_force_total_N"] == ts["contact_force_p1_head_N"]

@@ -102,10 +102,9 @@ def test_window_at_the_line_end_runs_the_whole_line() -> None:
         model.reset()
 
 
+@pytest.mark.slow
 def test_fe_line_support_uplift_and_filtered_statistics_unchanged() -> None:
-    # on the reduced FE line: its tail after the window is the full line's
-    # (fe_modal.KIND.tail_after_window_m is fe's), as are its support-uplift columns
-    params = load_parameter_set("en50318_2002_reference").with_catenary_kind("fe_modal")
+    params = load_parameter_set("en50318_2002_reference")
     run = RunConditions(speed_kmh=300.0, n_spans=6, eval_spans=(2, 3))
     ts_window, window = _solve(params, run, to_line_end=False)
     _, line = _solve(params, run, to_line_end=True)
