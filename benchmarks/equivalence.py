@@ -1,10 +1,12 @@
-"""Same numbers before and after a refactor: the quick study, two single runs, their results.
+"""Same numbers before and after a refactor: the quick study, single runs, discrepancy runs.
 
 Runs the shipped study ``quick_check`` (design, runs, analysis, report) and ``panto-doe
-simulate`` (the default WBL88 set on the lumped line), and one run of the EN 50318 reference
-set (the lumped-mass pantograph on the finite-element line) through the API; gathers every
+simulate`` (the default WBL88 set on the lumped line), one run of the EN 50318 reference
+set (the lumped-mass pantograph on the finite-element line) through the API, and ``panto-doe
+discrepancy`` on one cheap experiment of each kind (:func:`_discrepancy_runs`); gathers every
 number of their results (``runs.csv``, every JSON and CSV file of the analysis,
-``metrics.json``) and writes them as one JSON file, or compares them with such a file.
+``metrics.json``, ``discrepancy.json``) and writes them as one JSON file, or compares them
+with such a file.
 
 Usage (the checkout whose ``panto_doe`` is imported is the one measured)::
 
@@ -92,15 +94,123 @@ def _en50318_run() -> dict[str, float]:
     return {f"en50318/{k}": float(v) for k, v in flatten_metrics(result.metrics).items()}
 
 
-def measure(folder: Path) -> dict[str, float]:
-    """Every number of the runs (their results folders written under ``folder``), by name."""
+#: Candidates of the cheap line test: the hidden one and a rival (each candidate fit on a line
+#: test is a batch of simulations).
+LINE_CANDIDATES = ["aero_uplift", "catenary_damping"]
+#: The driven records: the positioning axis of the tests (inverse dynamics) and a spring
+#: with a hidden cubic term (output error); short records, fixed seeds.
+AXIS_SAMPLES = 4000
+SPRING = {
+    "mass_kg": 2.0,
+    "stiffness_N_per_m": 2000.0,
+    "viscous_damping_Ns_per_m": 20.0,
+    "friction_N": 0.0,
+}
+
+
+def _write_driven(folder: Path, name: str, table: dict, doc: dict) -> Path:
+    # deferred: the measurement tools load after the study runs
+    import pandas as pd
+    import yaml
+
+    pd.DataFrame(table).to_csv(folder / f"{name}.csv", index=False)
+    path = folder / f"{name}.yaml"
+    document = {"kind": "driven", "data": f"{name}.csv", **doc}
+    path.write_text(yaml.safe_dump(document), encoding="utf-8")
+    return path
+
+
+def _axis_experiment(folder: Path) -> Path:
+    """The positioning axis of tests/discrepancy (Coulomb friction hidden), inverse dynamics."""
+    # deferred: the generator is a test helper, loaded from its file
+    import importlib.util
+
+    source = Path(__file__).parents[1] / "tests" / "discrepancy" / "positioning_axis.py"
+    spec = importlib.util.spec_from_file_location("positioning_axis", source)
+    axis = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = axis  # dataclasses look their module up
+    spec.loader.exec_module(axis)
+    record = axis.record(axis.Axis(), 7, n=AXIS_SAMPLES)
+    table = {c: record[c] for c in ("time_s", "force_N", "position_m")}
+    system = {**SPRING, "mass_kg": 90.0, "stiffness_N_per_m": 0.0}
+    system["viscous_damping_Ns_per_m"] = 150.0
+    doc = {
+        "system": system,
+        "refit": ["mass_kg", "viscous_damping_Ns_per_m"],
+        "sensor": {"bias_fraction": 0.02, "drift_fraction": 0.0},
+    }
+    return _write_driven(folder, "axis", table, doc)
+
+
+def _spring_experiment(folder: Path) -> Path:
+    """A spring with a hidden cubic term (the driven generator), output error."""
+    # deferred: numpy and the generator load after the study runs
+    import numpy as np
+
+    from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+
+    rng = np.random.default_rng(5)
+    truth = TrueSystem(**SPRING, progressive_stiffness_N_per_m3=8e4)
+    rec = generate(truth, multisine(rng, 0.5, 15.0, 50.0), 2.0, 500.0, rng, 0.003, 0.0005)
+    table = {"time_s": rec.t, "force_N": rec.u, "position_m": rec.x}
+    doc = {
+        "method": "output_error",
+        "system": SPRING,
+        "refit": ["mass_kg", "stiffness_N_per_m", "viscous_damping_Ns_per_m"],
+        "sensor": {"bias_fraction": 0.01, "drift_fraction": 0.005},
+    }
+    return _write_driven(folder, "spring", table, doc)
+
+
+def _line_experiment(folder: Path) -> Path:
+    """The shipped line test (two speeds, three spans) with two candidates."""
+    # deferred: yaml loads after the study runs
+    import yaml
+
+    from panto_doe.resources import shipped_experiments
+
+    shipped = shipped_experiments()["line_test_aero_uplift"]
+    doc = yaml.safe_load(shipped.read_text(encoding="utf-8"))
+    for run in doc["runs"]:
+        run["data"] = str((shipped.parent / run["data"]).resolve())
+    doc["candidates"] = LINE_CANDIDATES
+    path = folder / "line_test.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return path
+
+
+def _discrepancy_runs(folder: Path, out: dict[str, float]) -> None:
+    """``panto-doe discrepancy`` on one cheap experiment of each kind: the shipped free decay
+    and force-displacement examples, a line test, two driven records (both methods)."""
+    inputs = folder / "discrepancy_inputs"
+    inputs.mkdir()
+    experiments = {
+        "free_decay_friction": "free_decay_friction",
+        "force_displacement_end_stop": "force_displacement_end_stop",
+        "driven_axis": str(_axis_experiment(inputs)),
+        "driven_spring": str(_spring_experiment(inputs)),
+        "line_test": str(_line_experiment(inputs)),
+    }
+    for label, experiment in experiments.items():
+        result = folder / label
+        _cli("discrepancy", experiment, "--out", str(result))
+        _folder_numbers(result, f"discrepancy/{label}", out)
+
+
+def measure(folder: Path, discrepancy_only: bool = False) -> dict[str, float]:
+    """Every number of the runs (their results folders written under ``folder``), by name
+    (``discrepancy_only``: the discrepancy runs alone)."""
     out: dict[str, float] = {}
+    if discrepancy_only:
+        _discrepancy_runs(folder, out)
+        return out
     study, single = folder / "quick", folder / "simulate"
     _cli("run", "quick_check", "--out", str(study), "--workers", "1")
     _cli("simulate", "--speed", "220", "--spans", "5", "--out", str(single))
     _folder_numbers(study, "quick_check", out)
     _folder_numbers(single, "simulate", out)
     out.update(_en50318_run())
+    _discrepancy_runs(folder, out)
     return out
 
 
@@ -138,13 +248,16 @@ def main() -> int:
         help="a file the changed checkout adds (e.g. criteria.csv): its numbers are listed, "
         "not counted as a difference (repeatable)",
     )
+    parser.add_argument(
+        "--discrepancy-only", action="store_true", help="the discrepancy runs alone"
+    )
     args = parser.parse_args()
     if args.keep:
         args.keep.mkdir(parents=True)
-        numbers = measure(args.keep)
+        numbers = measure(args.keep, args.discrepancy_only)
     else:
         with tempfile.TemporaryDirectory() as tmp:
-            numbers = measure(Path(tmp))
+            numbers = measure(Path(tmp), args.discrepancy_only)
     if args.write:
         args.write.write_text(json.dumps(numbers, indent=1, sort_keys=True), encoding="utf-8")
         print(f"{len(numbers)} numbers written to {args.write}")
