@@ -33,18 +33,6 @@ ALLOWED = {
 DEFER_MARK = "deferred"
 #: Function-level imports left without a reason: none (the list may only shrink).
 PENDING_DEFERRED: set[tuple[str, str]] = set()
-#: File-level cycles left: the discrepancy experiment loader, its candidate check and the
-#: driven kind import one another (the driven split into a package by concern and the
-#: experiment-kind registry remove it; then this set is empty and stays so).
-KNOWN_CYCLES: set[frozenset[str]] = {
-    frozenset(
-        {
-            "panto_doe.discrepancy.candidates",
-            "panto_doe.discrepancy.driven",
-            "panto_doe.discrepancy.experiment",
-        }
-    )
-}
 
 
 def _package(path: Path) -> str:
@@ -210,9 +198,7 @@ def test_the_cycle_finder_finds_a_cycle() -> None:
 
 
 def test_no_file_imports_another_in_a_cycle() -> None:
-    cycles = set(_strongly_connected(_file_graph()))
-    assert sorted(map(sorted, cycles - KNOWN_CYCLES)) == []
-    assert sorted(map(sorted, KNOWN_CYCLES - cycles)) == []  # resolved: remove it from the set
+    assert sorted(map(sorted, _strongly_connected(_file_graph()))) == []
 
 
 def test_the_component_finder_finds_a_file_cycle() -> None:

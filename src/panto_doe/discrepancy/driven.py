@@ -91,7 +91,22 @@ from scipy.ndimage import gaussian_filter1d
 from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
-from panto_doe.discrepancy.experiment import Run, SensorPrior, tolerances, unknown_field
+from panto_doe.discrepancy.experiment_file import (
+    FORCE_UNITS,
+    LENGTH_UNITS,
+    TIME_UNITS,
+    VOLT_UNITS,
+    Run,
+    SensorPrior,
+    field_error,
+    mapping,
+    number,
+    out_of_scale,
+    refit_names,
+    sensor_prior,
+    tolerances,
+    unknown_field,
+)
 from panto_doe.discrepancy.fitting import Problem, fit, integrated_time, noise_std
 from panto_doe.discrepancy.plausibility import mechanism_checks
 from panto_doe.discrepancy.rig_fast import _lookup_uniform
@@ -103,9 +118,9 @@ KIND = "driven"
 METHODS = ("inverse_dynamics", "output_error")
 COLUMNS = ("time_s", "force_N", "position_m")
 UNITS: dict[str, dict[str, float]] = {
-    "time_s": {"s": 1.0, "ms": 1e-3},
-    "force_N": {"N": 1.0, "kN": 1e3, "V": 1.0, "mV": 1e-3},
-    "position_m": {"m": 1.0, "mm": 1e-3, "um": 1e-6, "V": 1.0, "mV": 1e-3},
+    "time_s": TIME_UNITS,
+    "force_N": FORCE_UNITS | VOLT_UNITS,
+    "position_m": LENGTH_UNITS | VOLT_UNITS,
 }
 #: Base-unit name of each unit family (what the values are converted to).
 _BASE_UNIT = {"N": "N", "kN": "N", "V": "V", "mV": "V", "m": "m", "mm": "m", "um": "m"}
@@ -177,8 +192,9 @@ V_REG_SHARE = 1e-3
 #: Output error: ω h of the integration step (Störmer–Verlet's relative frequency error is
 #: (ω h)²/24: 10⁻⁴ at 0.05).
 OMEGA_STEP = 0.05
-#: Base-model force over measured force (RMS) beyond which the record's scale is implausible.
-SCALE_RATIO = 30.0
+#: Allowed sensor accuracies (bias, drift) as fractions of the force record's range: a drift
+#: of 0 declares none; beyond one half the bounds no longer bound anything.
+SENSOR_FRACTION = (0.0, 0.5)
 #: A record is coarse below this many samples per period (99 % bandwidth): inverse dynamics
 #: is flagged as biased (of the motion), output_error reconstructs the force band-limited.
 MIN_SAMPLES_PER_PERIOD = 20.0
@@ -227,24 +243,6 @@ class DrivenExperiment:
 
 
 # --------------------------------------------------------------------------- loading
-def _err(path: Path, fieldname: str, value: object, message: str, allowed: str, line=None):
-    return InputError(
-        message, file=str(path), line=line, field=fieldname, value=value, allowed=allowed
-    )
-
-
-def _number(path: Path, fieldname: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise _err(path, fieldname, value, "not a finite number", "a number")
-    return float(value)
-
-
-def _mapping(path: Path, fieldname: str, value: object) -> dict:
-    if not isinstance(value, dict):
-        raise _err(path, fieldname, value, "must be a mapping", "a mapping {name: value}")
-    return value
-
-
 def _rows(path: Path, fieldname: str, value: object) -> tuple[int, int] | None:
     if value is None:
         return None
@@ -255,7 +253,9 @@ def _rows(path: Path, fieldname: str, value: object) -> tuple[int, int] | None:
         and 0 <= value[0] < value[1]
     )
     if not ok:
-        raise _err(path, fieldname, value, "not a row range", "[first, last) 0-based, first < last")
+        raise field_error(
+            path, fieldname, value, "not a row range", "[first, last) 0-based, first < last"
+        )
     return int(value[0]), int(value[1])
 
 
@@ -272,19 +272,25 @@ def read_record(
     Every bad cell is reported with the CSV file and its line (header = line 1).
     """
     if not isinstance(file_value, str):
-        raise _err(path, fieldname, file_value, "must be a CSV path", "a path relative to the YAML")
+        raise field_error(
+            path, fieldname, file_value, "must be a CSV path", "a path relative to the YAML"
+        )
     csv = (path.parent / file_value).resolve()
     if not csv.is_file():
-        raise _err(path, fieldname, file_value, f"file not found ({csv})", "an existing CSV file")
+        raise field_error(
+            path, fieldname, file_value, f"file not found ({csv})", "an existing CSV file"
+        )
     try:
         raw = pd.read_csv(csv, dtype=str, keep_default_na=False)
     except (pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError, OSError) as exc:
-        raise _err(path, fieldname, file_value, f"not a readable CSV: {exc}", "a CSV file") from exc
+        raise field_error(
+            path, fieldname, file_value, f"not a readable CSV: {exc}", "a CSV file"
+        ) from exc
     out = {}
     for canonical in COLUMNS:
         name = columns.get(canonical, canonical)
         if name not in raw.columns:
-            raise _err(
+            raise field_error(
                 path,
                 f"columns.{canonical}",
                 name,
@@ -307,7 +313,7 @@ def read_record(
     table = pd.DataFrame(out)
     if rows is not None:
         if rows[1] > len(table):
-            raise _err(
+            raise field_error(
                 path,
                 fieldname.replace("data", "rows"),
                 list(rows),
@@ -316,7 +322,7 @@ def read_record(
             )
         table = table.iloc[rows[0] : rows[1]].reset_index(drop=True)
     if len(table) < 50:
-        raise _err(path, fieldname, file_value, "too few rows", ">= 50 samples")
+        raise field_error(path, fieldname, file_value, "too few rows", ">= 50 samples")
     dt = np.diff(table["time_s"].to_numpy())
     if np.any(dt <= 0):
         i = int(np.flatnonzero(dt <= 0)[0]) + 1 + (rows[0] if rows else 0)
@@ -329,7 +335,9 @@ def read_record(
             allowed="strictly increasing time",
         )
     if np.ptp(dt) > 0.01 * np.median(dt):
-        raise _err(path, fieldname, file_value, "not uniformly sampled", "a constant time step")
+        raise field_error(
+            path, fieldname, file_value, "not uniformly sampled", "a constant time step"
+        )
     return table
 
 
@@ -340,63 +348,50 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
             raise unknown_field(path, key, raw[key], _TOP_KEYS)
     method = raw.get("method", "inverse_dynamics")
     if method not in METHODS:
-        raise _err(path, "method", method, "unknown method", ", ".join(METHODS))
-    columns = _mapping(path, "columns", raw.get("columns", {}) or {})
-    units_raw = _mapping(path, "units", raw.get("units", {}) or {})
+        raise field_error(path, "method", method, "unknown method", ", ".join(METHODS))
+    columns = mapping(path, "columns", raw.get("columns", {}) or {})
+    units_raw = mapping(path, "units", raw.get("units", {}) or {})
     for block, values in (("columns", columns), ("units", units_raw)):
         for key in values:
             if key not in COLUMNS:
-                raise _err(
+                raise field_error(
                     path, f"{block}.{key}", values[key], "unknown column", ", ".join(COLUMNS)
                 )
     units = {}
     for canonical in COLUMNS:
         unit = units_raw.get(canonical, next(iter(UNITS[canonical])))
         if unit not in UNITS[canonical]:
-            raise _err(
+            raise field_error(
                 path, f"units.{canonical}", unit, "unknown unit", ", ".join(UNITS[canonical])
             )
         units[canonical] = unit
-    system_raw = _mapping(path, "system", raw.get("system"))
+    system_raw = mapping(path, "system", raw.get("system"))
     allowed = SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS
     system = {name: 0.0 for name in OPTIONAL_SYSTEM_FIELDS}
     for key, value in system_raw.items():
         if key not in allowed:
             raise unknown_field(path, key, value, allowed, "system.")
-        system[key] = _number(path, f"system.{key}", value)
+        system[key] = number(path, f"system.{key}", value)
     missing = [n for n in SYSTEM_FIELDS if n not in system_raw]
     if missing:
-        raise _err(path, "system", None, f"missing fields {missing}", ", ".join(allowed))
+        raise field_error(path, "system", None, f"missing fields {missing}", ", ".join(allowed))
     for name, value in system.items():
         if value < 0 and name not in ("preload_N", "end_stop_distance_m"):
-            raise _err(path, f"system.{name}", value, "must not be negative", ">= 0 (0 = absent)")
-    if system["mass_kg"] <= 0:
-        raise _err(path, "system.mass_kg", system["mass_kg"], "must be positive", "> 0")
-    refit = raw.get("refit", []) or []
-    if not isinstance(refit, list) or not all(isinstance(r, str) for r in refit):
-        raise _err(path, "refit", refit, "must be a list of parameter names", "[name, ...]")
-    for name in refit:
-        if name not in allowed:
-            raise _err(path, "refit", name, "not a system parameter", ", ".join(allowed))
-    sensor_raw = _mapping(path, "sensor", raw.get("sensor", {}) or {})
-    sensor_values = {}
-    for key, value in sensor_raw.items():
-        if key not in ("bias_fraction", "drift_fraction"):
-            raise _err(
-                path, f"sensor.{key}", value, "unknown field", "bias_fraction, drift_fraction"
+            raise field_error(
+                path, f"system.{name}", value, "must not be negative", ">= 0 (0 = absent)"
             )
-        number = _number(path, f"sensor.{key}", value)
-        if not 0.0 <= number <= 0.5:
-            raise _err(path, f"sensor.{key}", value, "out of range", "0 to 0.5 of the range")
-        sensor_values[key] = number
+    if system["mass_kg"] <= 0:
+        raise field_error(path, "system.mass_kg", system["mass_kg"], "must be positive", "> 0")
+    refit = refit_names(path, raw, allowed, "system parameter")
+    sensor = sensor_prior(path, raw, SENSOR_FRACTION, "a drift of 0 declares none")
     substeps = raw.get("substeps")
     if substeps is not None and (
         isinstance(substeps, bool) or not isinstance(substeps, int) or not 1 <= substeps <= 1000
     ):
-        raise _err(path, "substeps", substeps, "not a step count", "an integer 1–1000")
+        raise field_error(path, "substeps", substeps, "not a step count", "an integer 1–1000")
     interpolation = raw.get("input_interpolation")
     if interpolation is not None and interpolation not in resample.INTERPOLATIONS:
-        raise _err(
+        raise field_error(
             path,
             "input_interpolation",
             interpolation,
@@ -410,21 +405,23 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
         entry = raw["validate"]
         if isinstance(entry, str):
             entry = {"data": entry}
-        entry = _mapping(path, "validate", entry)
+        entry = mapping(path, "validate", entry)
         for key in entry:
             if key not in ("data", "rows"):
-                raise _err(path, f"validate.{key}", entry[key], "unknown field", "data, rows")
+                raise field_error(
+                    path, f"validate.{key}", entry[key], "unknown field", "data, rows"
+                )
         vrows = _rows(path, "validate.rows", entry.get("rows"))
         vtable = read_record(path, "validate.data", entry.get("data"), columns, units, vrows)
-        validation = Run(path.parent / str(entry.get("data")), vtable)
+        validation = Run(data_path=path.parent / str(entry.get("data")), table=vtable)
     exp = DrivenExperiment(
         path=path,
         kind=KIND,
-        runs=(Run(path.parent / str(raw["data"]), table),),
+        runs=(Run(data_path=path.parent / str(raw["data"]), table=table),),
         system=system,
         method=method,
-        refit=tuple(refit),
-        sensor=SensorPrior(**sensor_values),
+        refit=refit,
+        sensor=sensor,
         tolerance=tolerances(path, raw, SYSTEM_FIELDS + OPTIONAL_SYSTEM_FIELDS),
         units=units,
         validation=validation,
@@ -436,7 +433,7 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
     )
     why = plausibility(exp)
     if why:
-        raise _err(
+        raise field_error(
             path,
             "units.position_m",
             units["position_m"],
@@ -1361,7 +1358,7 @@ def plausibility(exp: DrivenExperiment) -> str:
     if meas_rms <= 0 or model_rms <= 0:
         return ""
     ratio = model_rms / meas_rms
-    if ratio > SCALE_RATIO or ratio < 1 / SCALE_RATIO:
+    if out_of_scale(ratio):
         fu, xu = exp.units["force_N"], exp.units["position_m"]
         return (
             f"scale mismatch: for the measured motion the declared system needs a force of "

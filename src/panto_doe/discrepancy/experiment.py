@@ -34,7 +34,22 @@ import numpy as np
 import pandas as pd
 
 from panto_doe.discrepancy.candidates import check_candidates
-from panto_doe.errors import InputError, nearest
+from panto_doe.discrepancy.experiment_file import (
+    FORCE_UNITS,
+    LENGTH_UNITS,
+    TIME_UNITS,
+    Run,
+    SensorPrior,
+    field_error,
+    mapping,
+    number,
+    out_of_scale,
+    refit_names,
+    sensor_prior,
+    tolerances,
+    unknown_field,
+)
+from panto_doe.errors import InputError
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.parameters import list_parameter_sets, load_parameter_set
 from panto_doe.model.rig import RIG_FIELDS, RigConditions
@@ -52,12 +67,12 @@ KINDS: dict[str, tuple[str, ...]] = {
     "line_test": ("time_s", "position_m", "contact_force_front_N", "contact_force_rear_N"),
 }
 _UNITS: dict[str, dict[str, float]] = {
-    "time_s": {"s": 1.0, "ms": 1e-3},
-    "displacement_m": {"m": 1.0, "mm": 1e-3, "um": 1e-6},
+    "time_s": TIME_UNITS,
+    "displacement_m": LENGTH_UNITS,
     "position_m": {"m": 1.0, "km": 1e3},
-    "force_N": {"N": 1.0, "kN": 1e3},
-    "contact_force_front_N": {"N": 1.0, "kN": 1e3},
-    "contact_force_rear_N": {"N": 1.0, "kN": 1e3},
+    "force_N": FORCE_UNITS,
+    "contact_force_front_N": FORCE_UNITS,
+    "contact_force_rear_N": FORCE_UNITS,
 }
 _TOP_KEYS = {
     "kind",
@@ -78,39 +93,14 @@ _TOP_KEYS = {
     "tolerance",
     "candidates",  # read before the kind's own fields (every kind has it)
 }
-#: Allowed declared accuracy of a base value, as a fraction of it: above 0 and at most 1
-#: (an accuracy of ±100 % declares no value at all).
-TOLERANCE_RANGE = (0.0, 1.0)
-
-
 #: Allowed sensor accuracies (bias, drift) as fractions of the measured range: more than
 #: zero (the fit bounds the nuisance by it) and at most 20 % (assumed: a sensor worse than
 #: that leaves bias and drift free to absorb the missing effect, so no verdict could be
 #: trusted; calibrated displacement and load sensors are at 0.1–2 %).
 SENSOR_FRACTION = (1e-6, 0.2)
-
-
-@dataclass(frozen=True)
-class SensorPrior:
-    """Accuracy of the sensor as fractions of the measured range (bounds of the nuisance).
-
-    A measured channel y is modelled as model + b + d·(t − t̄)/T + noise, with |b| ≤ β R and
-    |d| ≤ δ R, R the range of y: β = ``bias_fraction``, δ = ``drift_fraction`` — maximum
-    permissible errors, as a calibration certificate states them (a uniform prior).
-    Default 1 % each (assumed: accuracy class of common displacement and load sensors).
-    """
-
-    bias_fraction: float = 0.01
-    drift_fraction: float = 0.01
-
-
-@dataclass(frozen=True)
-class Run:
-    """One measured record: canonical columns and (line tests) its speed."""
-
-    data_path: Path
-    table: pd.DataFrame
-    speed_kmh: float | None = None
+SENSOR_FRACTION_REASON = (
+    "beyond 20 % the bias and drift could absorb the effects the workflow looks for"
+)
 
 
 @dataclass(frozen=True)
@@ -125,99 +115,37 @@ class Experiment:
     parameter_set: str | None = None
     overrides: dict[str, float] = field(default_factory=dict)
     refit: tuple[str, ...] = ()
-    sensor: SensorPrior = SensorPrior()
+    sensor: SensorPrior = field(default_factory=SensorPrior)
     conditions: dict[str, object] = field(default_factory=dict)
     suspension_given: tuple[str, ...] = ()
     tolerance: dict[str, float] = field(default_factory=dict)
     candidates: tuple[str, ...] = ()
 
 
-def _err(path: Path, fieldname: str, value: object, message: str, allowed: str) -> InputError:
-    return InputError(message, file=str(path), field=fieldname, value=value, allowed=allowed)
-
-
-def unknown_field(
-    path: Path, key: object, value: object, allowed: tuple[str, ...] | list[str], block: str = ""
-) -> InputError:
-    """The error of a field ``key`` (of ``block``, e.g. ``"system."``) not in ``allowed``,
-    with the nearest allowed name when one is close."""
-    hint = nearest(str(key), allowed)
-    message = "unknown field" + (f" (did you mean {hint}?)" if hint else "")
-    return _err(path, f"{block}{key}", value, message, ", ".join(allowed))
-
-
-def _number(path: Path, fieldname: str, value: object, *, minimum: float | None = None) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-        raise _err(path, fieldname, value, "not a finite number", "a number")
-    if minimum is not None and value < minimum:
-        raise _err(path, fieldname, value, "out of range", f">= {minimum}")
-    return float(value)
-
-
-def _sensor_fraction(path: Path, fieldname: str, value: object) -> float:
-    """A sensor accuracy as a fraction of the measured range, inside :data:`SENSOR_FRACTION`."""
-    low, high = SENSOR_FRACTION
-    number = _number(path, fieldname, value)
-    if not low <= number <= high:
-        raise _err(
-            path,
-            fieldname,
-            value,
-            "sensor accuracy out of range",
-            f"{low:g} ≤ x ≤ {high:g}: a fraction of the measured range; beyond 20 % the "
-            "bias and drift could absorb the effects the workflow looks for",
-        )
-    return number
-
-
-def tolerances(path: Path, raw: dict, names: tuple[str, ...]) -> dict[str, float]:
-    """The ``tolerance:`` block: declared accuracy per base value, a fraction of it in
-    (0, 1] (default :data:`panto_doe.discrepancy.case.DEFAULT_TOLERANCE` for the others)."""
-    block = _mapping(path, "tolerance", raw.get("tolerance", {}) or {})
-    out = {}
-    low, high = TOLERANCE_RANGE
-    for key, value in block.items():
-        if key not in names:
-            raise unknown_field(path, key, value, names, "tolerance.")
-        number = _number(path, f"tolerance.{key}", value)
-        if not low < number <= high:
-            raise _err(
-                path,
-                f"tolerance.{key}",
-                value,
-                "tolerance out of range",
-                f"{low:g} < x ≤ {high:g}: a fraction of the base value",
-            )
-        out[str(key)] = number
-    return out
-
-
-def _mapping(path: Path, fieldname: str, value: object) -> dict:
-    if not isinstance(value, dict):
-        raise _err(path, fieldname, value, "must be a mapping", "a mapping {name: value}")
-    return value
-
-
 def _read_csv(
     path: Path, fieldname: str, file_value: object, kind: str, columns: dict, units: dict
 ) -> pd.DataFrame:
     if not isinstance(file_value, str) or not file_value or "\x00" in file_value:
-        raise _err(path, fieldname, file_value, "must be a CSV path", "a path relative to the YAML")
+        raise field_error(
+            path, fieldname, file_value, "must be a CSV path", "a path relative to the YAML"
+        )
     csv_path = (path.parent / file_value).resolve()
     if not csv_path.is_file():
-        raise _err(
+        raise field_error(
             path, fieldname, file_value, f"file not found ({csv_path})", "an existing CSV file"
         )
     try:
         _check_fields(csv_path)
         raw = pd.read_csv(csv_path, skip_blank_lines=False, dtype=str, keep_default_na=False)
     except (csv.Error, pd.errors.ParserError, UnicodeDecodeError, pd.errors.EmptyDataError) as exc:
-        raise _err(path, fieldname, file_value, f"not a readable CSV: {exc}", "a CSV file") from exc
+        raise field_error(
+            path, fieldname, file_value, f"not a readable CSV: {exc}", "a CSV file"
+        ) from exc
     out = {}
     for canonical in KINDS[kind]:
         name = columns.get(canonical, canonical)
         if not isinstance(name, str) or name not in raw.columns:
-            raise _err(
+            raise field_error(
                 path,
                 f"columns.{canonical}",
                 name,
@@ -230,13 +158,13 @@ def _read_csv(
         unit_key = "force_N" if canonical == "force_N" else canonical
         unit = units.get(canonical, next(iter(_UNITS[unit_key])))
         if not isinstance(unit, str) or unit not in _UNITS[unit_key]:
-            raise _err(
+            raise field_error(
                 path, f"units.{canonical}", unit, "unknown unit", ", ".join(_UNITS[unit_key])
             )
         out[canonical] = values * _UNITS[unit_key][unit]
     table = pd.DataFrame(out)
     if len(table) < 20:
-        raise _err(path, fieldname, file_value, "too few rows", ">= 20 samples")
+        raise field_error(path, fieldname, file_value, "too few rows", ">= 20 samples")
     return table
 
 
@@ -299,16 +227,16 @@ def _parameter_set(path: Path, fieldname: str, value: object) -> str:
 
     allowed = "a shipped parameter set: " + ", ".join(list_parameter_sets())
     if not isinstance(value, str) or not value or "\x00" in value:
-        raise _err(path, fieldname, value, "not a parameter-set name", allowed)
+        raise field_error(path, fieldname, value, "not a parameter-set name", allowed)
     try:
         load_parameter_set(value)
     except InputError as error:
-        raise _err(path, fieldname, value, error.message, error.allowed or allowed) from None
+        raise field_error(path, fieldname, value, error.message, error.allowed or allowed) from None
     return value
 
 
 def _suspension(path: Path, raw: dict) -> HeadSuspension:
-    block = _mapping(path, "suspension", raw.get("suspension"))
+    block = mapping(path, "suspension", raw.get("suspension"))
     values: dict[str, float] = {}
     if "parameter_set" in raw:
         name = _parameter_set(path, "parameter_set", raw["parameter_set"])
@@ -320,29 +248,33 @@ def _suspension(path: Path, raw: dict) -> HeadSuspension:
     for key, value in block.items():
         if key not in allowed:
             raise unknown_field(path, key, value, allowed, "suspension.")
-        values[key] = _number(path, f"suspension.{key}", value, minimum=0.0)
+        values[key] = number(path, f"suspension.{key}", value, minimum=0.0)
     missing = [n for n in SUSPENSION_FIELDS if n not in values]
     if missing:
-        raise _err(path, "suspension", None, f"missing fields {missing}", ", ".join(allowed))
+        raise field_error(path, "suspension", None, f"missing fields {missing}", ", ".join(allowed))
     for positive in ("stiffness_N_per_m",):
         if values[positive] <= 0:
-            raise _err(path, f"suspension.{positive}", values[positive], "must be positive", "> 0")
+            raise field_error(
+                path, f"suspension.{positive}", values[positive], "must be positive", "> 0"
+            )
     return HeadSuspension(**values)
 
 
 def _rig(path: Path, raw: dict) -> RigConditions:
-    block = _mapping(path, "rig", raw.get("rig"))
+    block = mapping(path, "rig", raw.get("rig"))
     for key in block:
         if key not in RIG_FIELDS:
-            raise _err(path, f"rig.{key}", block[key], "unknown field", ", ".join(RIG_FIELDS))
+            raise field_error(
+                path, f"rig.{key}", block[key], "unknown field", ", ".join(RIG_FIELDS)
+            )
     missing = [n for n in RIG_FIELDS if n not in block]
     if missing:
-        raise _err(path, "rig", None, f"missing fields {missing}", ", ".join(RIG_FIELDS))
-    mass = _number(path, "rig.mass_kg", block["mass_kg"], minimum=1e-6)
+        raise field_error(path, "rig", None, f"missing fields {missing}", ", ".join(RIG_FIELDS))
+    mass = number(path, "rig.mass_kg", block["mass_kg"], minimum=1e-6)
     return RigConditions(
         mass_kg=mass,
-        static_load_N=_number(path, "rig.static_load_N", block["static_load_N"]),
-        initial_compression_m=_number(
+        static_load_N=number(path, "rig.static_load_N", block["static_load_N"]),
+        initial_compression_m=number(
             path, "rig.initial_compression_m", block["initial_compression_m"]
         ),
     )
@@ -352,7 +284,7 @@ def _line_runs(path: Path, raw: dict, columns: dict, units: dict) -> tuple[Run, 
     entries = raw.get("runs")
     if entries is None:
         if "data" not in raw or "speed_kmh" not in raw:
-            raise _err(
+            raise field_error(
                 path,
                 "runs",
                 None,
@@ -361,18 +293,16 @@ def _line_runs(path: Path, raw: dict, columns: dict, units: dict) -> tuple[Run, 
             )
         entries = [{"data": raw["data"], "speed_kmh": raw["speed_kmh"]}]
     if not isinstance(entries, list) or not entries:
-        raise _err(path, "runs", entries, "must be a non-empty list", "[{data, speed_kmh}, ...]")
+        raise field_error(
+            path, "runs", entries, "must be a non-empty list", "[{data, speed_kmh}, ...]"
+        )
     runs = []
     for i, entry in enumerate(entries):
-        entry = _mapping(path, f"runs[{i}]", entry)
-        speed = _number(path, f"runs[{i}].speed_kmh", entry.get("speed_kmh"), minimum=1.0)
+        entry = mapping(path, f"runs[{i}]", entry)
+        speed = number(path, f"runs[{i}].speed_kmh", entry.get("speed_kmh"), minimum=1.0)
         table = _read_csv(path, f"runs[{i}].data", entry.get("data"), "line_test", columns, units)
-        runs.append(Run(path.parent / entry["data"], table, speed))
+        runs.append(Run(data_path=path.parent / entry["data"], table=table, speed_kmh=speed))
     return tuple(runs)
-
-
-#: A record's scale against the experiment beyond this ratio either way is bad input.
-SCALE_RATIO = 30.0
 
 
 def _check_scale(
@@ -383,8 +313,9 @@ def _check_scale(
     Free decay: the record starts at the release, so its first samples must be of the order
     of ``rig.initial_compression_m``. Force–displacement: the base model's spring force over
     the measured travel must be of the order of the measured force. A ratio beyond
-    :data:`SCALE_RATIO` (mm under an _m column gives × 1000) is not fitted: no effect of the
-    library explains it, and the fit would only report the base model as best.
+    :data:`~panto_doe.discrepancy.experiment_file.SCALE_RATIO` (mm under an _m column gives
+    × 1000) is not fitted: no effect of the library explains it, and the fit would only
+    report the base model as best.
     """
     z = table["displacement_m"].to_numpy()
     if kind == "free_decay":
@@ -402,8 +333,8 @@ def _check_scale(
     if declared <= 0 or start <= 0:
         return
     ratio = start / declared
-    if ratio > SCALE_RATIO or ratio < 1 / SCALE_RATIO:
-        raise _err(
+    if out_of_scale(ratio):
+        raise field_error(
             path,
             "units.displacement_m",
             table.attrs.get("unit", "m"),
@@ -446,7 +377,7 @@ def _field_path(name: str) -> tuple[str | int, ...]:
 def _experiment(path: Path, raw: object) -> Experiment:
     """Validate the parsed document of the experiment file ``path``; ``candidates:`` (the
     effects to search, every kind) is checked against the kind's candidate effects."""
-    raw = dict(_mapping(path, "(top level)", raw))
+    raw = dict(mapping(path, "(top level)", raw))
     candidates = raw.pop("candidates", None)
     exp = _kind_experiment(path, raw)
     return dataclasses.replace(exp, candidates=check_candidates(path, exp.kind, candidates))
@@ -465,29 +396,19 @@ def _kind_experiment(path: Path, raw: dict) -> Experiment:
     kind = raw.get("kind")
     if not isinstance(kind, str) or kind not in KINDS:
         allowed = ", ".join([*KINDS, "driven"])
-        raise _err(path, "kind", kind, "unknown kind of measurement", allowed)
-    columns = _mapping(path, "columns", raw.get("columns", {}))
-    units = _mapping(path, "units", raw.get("units", {}))
+        raise field_error(path, "kind", kind, "unknown kind of measurement", allowed)
+    columns = mapping(path, "columns", raw.get("columns", {}))
+    units = mapping(path, "units", raw.get("units", {}))
     for key in list(columns) + list(units):
         if key not in KINDS[kind]:
-            raise _err(
+            raise field_error(
                 path, "columns/units", key, "unknown canonical column", ", ".join(KINDS[kind])
             )
-    sensor_raw = _mapping(path, "sensor", raw.get("sensor", {}))
-    sensor_values = {}
-    for key, value in sensor_raw.items():
-        if key not in ("bias_fraction", "drift_fraction"):
-            raise _err(
-                path, f"sensor.{key}", value, "unknown field", "bias_fraction, drift_fraction"
-            )
-        sensor_values[key] = _sensor_fraction(path, f"sensor.{key}", value)
-    sensor = SensorPrior(**sensor_values)
-    refit = raw.get("refit", []) or []
-    if not isinstance(refit, list) or not all(isinstance(r, str) for r in refit):
-        raise _err(path, "refit", refit, "must be a list of parameter names", "[name, ...]")
+    sensor = sensor_prior(path, raw, SENSOR_FRACTION, SENSOR_FRACTION_REASON)
+    refit = refit_names(path, raw, None, "parameter")
     if kind == "line_test":
-        model = _mapping(path, "model", raw.get("model", {}))
-        overrides = _mapping(path, "model.overrides", model.get("overrides", {}) or {})
+        model = mapping(path, "model", raw.get("model", {}))
+        overrides = mapping(path, "model.overrides", model.get("overrides", {}) or {})
         return Experiment(
             path=path,
             kind=kind,
@@ -496,22 +417,14 @@ def _kind_experiment(path: Path, raw: dict) -> Experiment:
                 path, "model.parameter_set", model.get("parameter_set", DEFAULT_PARAMETER_SET)
             ),
             overrides={
-                str(k): _number(path, f"model.overrides.{k}", v) for k, v in overrides.items()
+                str(k): number(path, f"model.overrides.{k}", v) for k, v in overrides.items()
             },
             refit=tuple(refit),
             sensor=sensor,
-            conditions=_mapping(path, "conditions", raw.get("conditions", {})),
+            conditions=mapping(path, "conditions", raw.get("conditions", {})),
         )
     suspension = _suspension(path, raw)
-    for name in refit:
-        if name not in SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS:
-            raise _err(
-                path,
-                "refit",
-                name,
-                "not a suspension parameter",
-                ", ".join(SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS),
-            )
+    refit_names(path, raw, SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS, "suspension parameter")
     table = _read_csv(path, "data", raw.get("data"), kind, columns, units)
     table.attrs["unit"] = units.get("displacement_m", "m")
     rig = _rig(path, raw)
@@ -519,7 +432,7 @@ def _kind_experiment(path: Path, raw: dict) -> Experiment:
     return Experiment(
         path=path,
         kind=kind,
-        runs=(Run(path.parent / str(raw["data"]), table),),
+        runs=(Run(data_path=path.parent / str(raw["data"]), table=table),),
         rig=rig,
         suspension=suspension,
         suspension_given=tuple(raw["suspension"]),
