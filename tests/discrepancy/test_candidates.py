@@ -11,7 +11,7 @@ import pytest
 
 from panto_doe.discrepancy.candidates import candidate_names, restrict
 from panto_doe.discrepancy.effects import effects_for
-from panto_doe.discrepancy.experiment import load_experiment
+from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.errors import InputError
 from panto_doe.resources import experiments_dir

@@ -6,10 +6,9 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
-from types import SimpleNamespace
 
 from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.workflow import _corrected_parameter_set
+from panto_doe.discrepancy.rig_kind import rig_outputs
 from panto_doe.model import list_parameter_sets, load_parameter_set
 from panto_doe.model.suspension import HeadSuspension
 
@@ -24,9 +23,9 @@ CITED_FILE = re.compile(
 def test_only_values_the_experiment_gives_are_credited_to_it():
     exp = load_experiment(EXPERIMENT)
     values = {**HeadSuspension(**vars(exp.suspension)).to_dict(), "friction_N": 0.31}
-    case = SimpleNamespace(dotted={name: f"head_suspension.{name}" for name in values})
+    outputs = rig_outputs(exp, {name: f"head_suspension.{name}" for name in values})
     summary = {"fitted": {"friction_N": 0.31}, "named_effect": "friction", "verdict": "explained"}
-    doc = _corrected_parameter_set(exp, case, values, summary)
+    doc = outputs.corrected_doc(values, summary)
     suspension = doc["parameters"]["head_suspension"]
     base = load_parameter_set("larsson_drugge_table1")
     for name, entry in suspension.items():

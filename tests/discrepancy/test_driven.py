@@ -316,14 +316,15 @@ def test_free_decay_in_mm_under_an_m_column_is_bad_input(tmp_path: Path, capsys)
 
 
 def test_compiled_dissipative_part_is_the_project_law() -> None:
-    from panto_doe.discrepancy.driven import _dissipative, smooth_force
+    from panto_doe.discrepancy.driven import smooth_force
+    from panto_doe.discrepancy.verlet import analytic_dissipative
 
     values = {**SPRING, **ZERO, "quadratic_damping_Ns2_per_m2": 7.0, "friction_N": 0.0}
     v = np.linspace(-2.0, 2.0, 41)
     law = smooth_force(values, np.zeros_like(v), v, 1e-4) - smooth_force(
         values, np.zeros_like(v), np.zeros_like(v), 1e-4
     )
-    mine = np.array([_dissipative(x, 20.0, 7.0, 0.0, 1e-3)[0] for x in v])
+    mine = np.array([analytic_dissipative(x, 20.0, 7.0, 0.0, 1e-3)[0] for x in v])
     np.testing.assert_allclose(mine, law, rtol=1e-12, atol=1e-12)
 
 

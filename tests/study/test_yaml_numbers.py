@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from panto_doe.discrepancy.experiment import load_experiment
+from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.errors import InputError
 from panto_doe.model.parameters import load_parameter_set
 from panto_doe.resources import experiments_dir, parameter_set_dir, shipped_studies

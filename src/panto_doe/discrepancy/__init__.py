@@ -5,7 +5,8 @@ Public API: :func:`run_discrepancy` (what ``panto-doe discrepancy EXPERIMENT.yam
 calls) and :func:`load_experiment` (raises :class:`panto_doe.errors.InputError` for bad files).
 """
 
-from panto_doe.discrepancy.experiment import Experiment, load_experiment
+from panto_doe.discrepancy.experiment import Experiment
+from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.workflow import run_discrepancy
 
 __all__ = ["Experiment", "load_experiment", "run_discrepancy"]

@@ -1,9 +1,8 @@
 """The candidate effects of each kind of measurement, and an experiment file's choice of them.
 
-An experiment searches every candidate of its kind (the library of
-:mod:`panto_doe.discrepancy.effects`, a ``driven`` record's own library, and the
-measurement-chain effects of :mod:`panto_doe.discrepancy.measurement`) unless it names the
-ones to try::
+An experiment searches every candidate of its kind (the kind's own, declared by its
+:class:`~panto_doe.discrepancy.kind.ExperimentKind`, and the measurement-chain effects of
+:mod:`panto_doe.discrepancy.measurement`) unless it names the ones to try::
 
     candidates: [friction, viscous_damping, sensor_delay]
 
@@ -15,32 +14,25 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from panto_doe.discrepancy.effects import Effect, effects_for
+from panto_doe.discrepancy.effects import Effect
+from panto_doe.discrepancy.kinds import EXPERIMENT_KINDS
 from panto_doe.discrepancy.measurement import measurement_effects
 from panto_doe.errors import InputError, nearest
 
 #: Kinds of measurement, in the order they are listed.
-KINDS = ("free_decay", "force_displacement", "line_test", "driven")
-#: A record's ranges for a driven library built only for its names and descriptions (its
-#: bounds scale with the record; the names do not).
-_UNIT_SCALES = {"force": 1.0, "position": 1.0, "velocity": 1.0, "x_min": -1.0, "x_max": 1.0}
+KINDS = tuple(EXPERIMENT_KINDS)
 #: The dominant period and sensed mass the measurement effects are listed with (they set
-#: bounds only; a line test's load cells carry a strip, so it has ``sensor_inertia``).
+#: bounds only; a kind whose force sensors carry a mass, a line test's load cells with their
+#: strip, has ``sensor_inertia``).
 _UNIT_PERIOD_S = 1.0
 
 
 def candidate_effects(kind: str) -> tuple[Effect, ...]:
     """Every candidate effect an experiment of ``kind`` may search (bounds are those of a
     unit record: the workflow scales them to the record)."""
-    if kind == "driven":
-        # deferred: driven imports the experiment module (which imports this one) and numba
-        from panto_doe.discrepancy.driven import driven_effects
-
-        own = driven_effects(_UNIT_SCALES)
-    else:
-        own = effects_for(kind)
-    sensed_mass_kg = 1.0 if kind == "line_test" else None
-    return own + measurement_effects((kind,), _UNIT_PERIOD_S, sensed_mass_kg)
+    own = EXPERIMENT_KINDS[kind]
+    sensed_mass_kg = 1.0 if own.senses_mass else None
+    return own.candidates() + measurement_effects((kind,), _UNIT_PERIOD_S, sensed_mass_kg)
 
 
 def candidate_names(kind: str) -> tuple[str, ...]:

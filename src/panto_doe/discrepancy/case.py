@@ -1,7 +1,8 @@
-"""What each kind hands the search: the :class:`Case` (problem, library, seeds, refits).
+"""What each kind hands the search and the outputs: the :class:`Case` (problem, library,
+seeds, refits, and the kind's own outputs, :class:`KindOutputs`).
 
 Defined apart from :mod:`panto_doe.discrepancy.workflow` so that the kinds
-(``rig_problem``, ``line_problem``, ``driven``) build their case without importing the
+(``rig_kind``, ``line_kind``, ``driven``) build their case without importing the
 workflow that calls them (one-way imports).
 """
 
@@ -9,6 +10,9 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
+
+import numpy as np
 
 from panto_doe.discrepancy.effects import LIBRARY, Effect, ParamSpec
 from panto_doe.discrepancy.fitting import Problem
@@ -18,6 +22,31 @@ from panto_doe.errors import InputError
 #: it (assumed: ±5 %, the usual catalogue tolerance of a spring rate, a damper rate or a
 #: preload setting). A fitted change within it is a parameter drift, not a missing effect.
 DEFAULT_TOLERANCE = 0.05
+
+
+class KindOutputs(Protocol):
+    """The kind's own parts of the results (``Case.outputs``)."""
+
+    #: Unit of the fitted channel (the residual figure's axis).
+    unit: str
+
+    def corrected_doc(self, values: dict[str, float], summary: dict) -> dict:
+        """``corrected_model.yaml``: the base model with the corrected ``values``."""
+        ...
+
+    def curves(self, problem: Problem, base_pred: np.ndarray, corr_pred: np.ndarray) -> list[dict]:
+        """The comparison figure's panels: measured, base and corrected model per channel."""
+        ...
+
+    def summary(
+        self,
+        problem: Problem,
+        base_values: dict[str, float],
+        corrected_values: dict[str, float],
+        named: str | None,
+    ) -> dict:
+        """Entries the kind adds to ``discrepancy.json``; its ``notes`` (a list) go first."""
+        ...
 
 
 @dataclass
@@ -39,9 +68,8 @@ class Case:
     all_pairs: bool = True
     n_pair_finalists: int = 3
     tol: float = 1e-8
-    #: kind-specific outputs (``corrected_doc``, ``curves``, ``summary``, ``unit``) of a kind
-    #: that is not a head-suspension rig or line test (driven); None for those
-    hooks: object = None
+    #: the kind's own parts of the results (set by the kind's ``build_case``)
+    outputs: KindOutputs | None = None
     plausible: Callable[[dict[str, float]], str] = lambda values: ""
     tolerance: dict[str, float] = field(default_factory=dict)
 

@@ -81,7 +81,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
 
-import numba
 import numpy as np
 import pandas as pd
 import yaml
@@ -90,7 +89,7 @@ from scipy.ndimage import gaussian_filter1d
 
 from panto_doe.discrepancy import measurement, resample
 from panto_doe.discrepancy.case import Case
-from panto_doe.discrepancy.effects import Effect, ParamSpec, category, effect
+from panto_doe.discrepancy.effects import Effect, ParamSpec, effect
 from panto_doe.discrepancy.experiment_file import (
     FORCE_UNITS,
     LENGTH_UNITS,
@@ -108,13 +107,17 @@ from panto_doe.discrepancy.experiment_file import (
     unknown_field,
 )
 from panto_doe.discrepancy.fitting import Problem, fit, integrated_time, noise_std
+from panto_doe.discrepancy.kind import ExperimentKind
 from panto_doe.discrepancy.plausibility import mechanism_checks
-from panto_doe.discrepancy.rig_fast import _lookup_uniform
+from panto_doe.discrepancy.verlet import NO_TABLE, stormer_verlet
 from panto_doe.errors import InputError
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.suspension import end_stop_stiffness
 
-KIND = "driven"
+NAME = "driven"
+#: A record's ranges for a library built only for its names and descriptions (its bounds
+#: scale with the record; the names do not).
+UNIT_SCALES = {"force": 1.0, "position": 1.0, "velocity": 1.0, "x_min": -1.0, "x_max": 1.0}
 METHODS = ("inverse_dynamics", "output_error")
 COLUMNS = ("time_s", "force_N", "position_m")
 UNITS: dict[str, dict[str, float]] = {
@@ -416,7 +419,7 @@ def load_driven(path: Path, raw: dict) -> DrivenExperiment:
         validation = Run(data_path=path.parent / str(entry.get("data")), table=vtable)
     exp = DrivenExperiment(
         path=path,
-        kind=KIND,
+        kind=NAME,
         runs=(Run(data_path=path.parent / str(raw["data"]), table=table),),
         system=system,
         method=method,
@@ -720,55 +723,6 @@ def noise_std_above_band(u: np.ndarray, dt: float) -> float | None:
 
 
 # --------------------------------------------------------------------------- output error
-@numba.njit(cache=True)
-def _dissipative(v, damping, quadratic, friction, v_reg):
-    """C ẋ + c2 ẋ|ẋ| + F tanh(ẋ/v_reg) and its slope (the law's dissipative part, the same
-    terms as :func:`panto_doe.model.forces.suspension_force`; a test checks they agree)."""
-    th = np.tanh(v / v_reg)
-    f = damping * v + quadratic * v * abs(v) + friction * th
-    df = damping + 2.0 * quadratic * abs(v) + friction * (1.0 - th * th) / v_reg
-    return f, df
-
-
-@numba.njit(cache=True)
-def _half_step(v, rhs, half_h, mass, damping, quadratic, friction, v_reg, first):
-    """Velocity half-step. Dissipative law C ẋ alone: explicit in the first half, implicit
-    in the second — the trapezoidal rule on C ẋ, second order (tests/discrepancy/
-    test_driven.py). With friction or c2: linearly implicit (one Newton step of
-    m (v − v_old) + h/2 F_d(v) = h/2 rhs from v_old), stable for the stiff regularised
-    friction without iterations; first order."""
-    if friction == 0.0 and quadratic == 0.0:
-        if first:
-            return v + half_h * (rhs - damping * v) / mass
-        return (mass * v + half_h * rhs) / (mass + half_h * damping)
-    fd, dfd = _dissipative(v, damping, quadratic, friction, v_reg)
-    return v + half_h * (rhs - fd) / (mass + half_h * dfd)
-
-
-@numba.njit(cache=True)
-def _integrate_driven(
-    x_init, v_init, mass, h, n_sub, drive, x0, dx, etab, damping, quadratic, friction, v_reg
-):
-    """m ẍ = u(t) − F_e(x) − F_d(ẋ), u given at every sub-step; x at every sample."""
-    n = (drive.shape[0] - 1) // n_sub + 1
-    out = np.empty(n)
-    x = x_init
-    v = v_init
-    out[0] = x
-    half_h = 0.5 * h
-    fel, _ = _lookup_uniform(x0, dx, etab, x)
-    for k in range(n - 1):
-        for j in range(n_sub):
-            ua = drive[k * n_sub + j]
-            ub = drive[k * n_sub + j + 1]
-            v = _half_step(v, ua - fel, half_h, mass, damping, quadratic, friction, v_reg, True)
-            x = x + h * v
-            fel, _ = _lookup_uniform(x0, dx, etab, x)
-            v = _half_step(v, ub - fel, half_h, mass, damping, quadratic, friction, v_reg, False)
-        out[k + 1] = x
-    return out
-
-
 N_ELASTIC = 20001
 
 
@@ -814,7 +768,8 @@ def simulate_substeps(
     zero = np.zeros_like(xg)
     elastic = {**values, "viscous_damping_Ns_per_m": 0.0, "quadratic_damping_Ns2_per_m2": 0.0}
     etab = smooth_force(elastic, xg, zero, smoothing)
-    return _integrate_driven(
+    law = [values[name] for name in ("viscous_damping_Ns_per_m", "quadratic_damping_Ns2_per_m2")]
+    return stormer_verlet(
         float(x_init),
         float(v_init),
         float(values["mass_kg"]),
@@ -824,10 +779,8 @@ def simulate_substeps(
         xg[0],
         xg[1] - xg[0],
         etab,
-        float(values["viscous_damping_Ns_per_m"]),
-        float(values["quadratic_damping_Ns2_per_m2"]),
-        float(values["friction_N"]),
-        float(v_reg),
+        np.array([*law, values["friction_N"], v_reg], dtype=float),
+        NO_TABLE,
     )
 
 
@@ -895,7 +848,7 @@ def driven_effects(scales: dict[str, float]) -> tuple[Effect, ...]:
     )
     return tuple(
         dataclasses.replace(
-            effect(name, "free_decay"), kinds=(KIND,), params=params, description=desc, seeds=()
+            effect(name, "free_decay"), kinds=(NAME,), params=params, description=desc, seeds=()
         )
         for name, params, desc in table
     )
@@ -995,7 +948,7 @@ def _inverse_dynamics_problem(
     least-squares step of the parameters linear in the law (:func:`linear_step`)."""
     t = exp.runs[0].table["time_s"].to_numpy()
     problem = Problem(
-        kind=KIND,
+        kind=NAME,
         base=base,
         t=inv.t,
         y=inv.y,
@@ -1116,7 +1069,7 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
         return driven_by(values, u_fine)
 
     problem = Problem(
-        kind=KIND,
+        kind=NAME,
         base=problem_base,
         t=t,
         y=x,
@@ -1393,7 +1346,7 @@ def corrected_system_doc(exp: DrivenExperiment, values: dict[str, float], summar
         system[name] = {"value": value, "source": src}
     return {
         "name": f"{exp.path.stem}_corrected",
-        "kind": KIND,
+        "kind": NAME,
         "description": f"driven system corrected by the discrepancy workflow from "
         f"{exp.path.name}: verdict {summary['verdict']}, named effect "
         f"{summary['named_effect']}",
@@ -1409,7 +1362,7 @@ def load_yaml_system(path: Path) -> dict[str, float]:
 
 
 def driven_case(exp: DrivenExperiment):
-    """The workflow's case of a driven experiment (problem, library, seeds, refits, hooks).
+    """The workflow's case of a driven experiment (problem, library, seeds, refits, outputs).
 
     The refitted base values start from the better of the declared values and their
     equation-error estimate (:func:`null_start`); every candidate refits them too.
@@ -1452,7 +1405,7 @@ def driven_case(exp: DrivenExperiment):
         # with the base values (linear_step), so a single is not left biased by a missing
         # partner
         all_pairs=False,
-        hooks=DrivenHooks(exp, setup),
+        outputs=DrivenOutputs(exp, setup),
         plausible=mechanism_checks(
             exp.runs[0].table["time_s"].to_numpy(),
             exp.runs[0].table["position_m"].to_numpy(),
@@ -1463,7 +1416,7 @@ def driven_case(exp: DrivenExperiment):
 
 
 @dataclass
-class DrivenHooks:
+class DrivenOutputs:
     """Kind-specific parts of the outputs: corrected model, curves, summary additions."""
 
     exp: DrivenExperiment
@@ -1545,10 +1498,16 @@ class DrivenHooks:
         return out
 
 
+KIND = ExperimentKind(
+    name=NAME,
+    load=load_driven,
+    build_case=driven_case,
+    candidates=lambda: driven_effects(UNIT_SCALES),
+)
+
 __all__ = [
     "KIND",
     "DrivenExperiment",
-    "category",
     "driven_case",
     "load_driven",
 ]

@@ -25,15 +25,12 @@ see :func:`panto_doe.discrepancy.line_problem.spans_of_record`). Every error is 
 from __future__ import annotations
 
 import csv
-import dataclasses
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
-from panto_doe.discrepancy.candidates import check_candidates
 from panto_doe.discrepancy.experiment_file import (
     FORCE_UNITS,
     LENGTH_UNITS,
@@ -59,7 +56,6 @@ from panto_doe.model.suspension import (
     HeadSuspension,
 )
 from panto_doe.resources import DEFAULT_PARAMETER_SET
-from panto_doe.yamlsource import load_yaml
 
 KINDS: dict[str, tuple[str, ...]] = {
     "free_decay": ("time_s", "displacement_m"),
@@ -344,59 +340,13 @@ def _check_scale(
         )
 
 
-def load_experiment(path: str | Path) -> Experiment:
-    """Read and validate an experiment YAML; raise InputError on any bad field, with the
-    line of that field in the file (or the line and column of a measurement CSV)."""
-
-    path = Path(path)
-    source = load_yaml(path)
-    try:
-        return _experiment(path, source.data)
-    except InputError as error:
-        if error.file != source.file or error.line is not None or error.field is None:
-            raise
-        raise InputError(
-            error.message,
-            file=error.file,
-            line=source.line_of(_field_path(error.field)),
-            field=error.field,
-            value=error.value,
-            allowed=error.allowed,
-        ) from None
-
-
-def _field_path(name: str) -> tuple[str | int, ...]:
-    """``runs[0].speed_kmh`` → ``("runs", 0, "speed_kmh")`` (a YAML node path)."""
-    path: list[str | int] = []
-    for part in re.split(r"\.|(?=\[)", name):
-        index = re.fullmatch(r"\[(\d+)\]", part)
-        path.append(int(index.group(1)) if index else part)
-    return tuple(p for p in path if p != "")
-
-
-def _experiment(path: Path, raw: object) -> Experiment:
-    """Validate the parsed document of the experiment file ``path``; ``candidates:`` (the
-    effects to search, every kind) is checked against the kind's candidate effects."""
-    raw = dict(mapping(path, "(top level)", raw))
-    candidates = raw.pop("candidates", None)
-    exp = _kind_experiment(path, raw)
-    return dataclasses.replace(exp, candidates=check_candidates(path, exp.kind, candidates))
-
-
-def _kind_experiment(path: Path, raw: dict) -> Experiment:
-    """The experiment of ``raw`` (without ``candidates``), by its kind."""
-    if raw.get("kind") == "driven":  # its own module and schema
-        # deferred: driven imports this module (Run, SensorPrior) and numba (~1 s CPU)
-        from panto_doe.discrepancy.driven import load_driven
-
-        return load_driven(path, raw)
+def _file_blocks(path: Path, raw: dict) -> tuple[dict, dict, SensorPrior, tuple[str, ...]]:
+    """The blocks every rig and line-test file has (columns, units, sensor, refit), its
+    top-level fields checked."""
     for key in raw:
         if key not in _TOP_KEYS:
             raise unknown_field(path, key, raw[key], sorted(_TOP_KEYS))
-    kind = raw.get("kind")
-    if not isinstance(kind, str) or kind not in KINDS:
-        allowed = ", ".join([*KINDS, "driven"])
-        raise field_error(path, "kind", kind, "unknown kind of measurement", allowed)
+    kind = raw["kind"]
     columns = mapping(path, "columns", raw.get("columns", {}))
     units = mapping(path, "units", raw.get("units", {}))
     for key in list(columns) + list(units):
@@ -405,24 +355,32 @@ def _kind_experiment(path: Path, raw: dict) -> Experiment:
                 path, "columns/units", key, "unknown canonical column", ", ".join(KINDS[kind])
             )
     sensor = sensor_prior(path, raw, SENSOR_FRACTION, SENSOR_FRACTION_REASON)
-    refit = refit_names(path, raw, None, "parameter")
-    if kind == "line_test":
-        model = mapping(path, "model", raw.get("model", {}))
-        overrides = mapping(path, "model.overrides", model.get("overrides", {}) or {})
-        return Experiment(
-            path=path,
-            kind=kind,
-            runs=_line_runs(path, raw, columns, units),
-            parameter_set=_parameter_set(
-                path, "model.parameter_set", model.get("parameter_set", DEFAULT_PARAMETER_SET)
-            ),
-            overrides={
-                str(k): number(path, f"model.overrides.{k}", v) for k, v in overrides.items()
-            },
-            refit=tuple(refit),
-            sensor=sensor,
-            conditions=mapping(path, "conditions", raw.get("conditions", {})),
-        )
+    return columns, units, sensor, refit_names(path, raw, None, "parameter")
+
+
+def load_line_test(path: Path, raw: dict) -> Experiment:
+    """The experiment of a ``kind: line_test`` file's mapping ``raw``."""
+    columns, units, sensor, refit = _file_blocks(path, raw)
+    model = mapping(path, "model", raw.get("model", {}))
+    overrides = mapping(path, "model.overrides", model.get("overrides", {}) or {})
+    return Experiment(
+        path=path,
+        kind=raw["kind"],
+        runs=_line_runs(path, raw, columns, units),
+        parameter_set=_parameter_set(
+            path, "model.parameter_set", model.get("parameter_set", DEFAULT_PARAMETER_SET)
+        ),
+        overrides={str(k): number(path, f"model.overrides.{k}", v) for k, v in overrides.items()},
+        refit=refit,
+        sensor=sensor,
+        conditions=mapping(path, "conditions", raw.get("conditions", {})),
+    )
+
+
+def load_rig(path: Path, raw: dict) -> Experiment:
+    """The experiment of a ``kind: free_decay`` or ``force_displacement`` file's mapping."""
+    kind = raw["kind"]
+    columns, units, sensor, refit = _file_blocks(path, raw)
     suspension = _suspension(path, raw)
     refit_names(path, raw, SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS, "suspension parameter")
     table = _read_csv(path, "data", raw.get("data"), kind, columns, units)
@@ -437,7 +395,7 @@ def _kind_experiment(path: Path, raw: dict) -> Experiment:
         suspension=suspension,
         suspension_given=tuple(raw["suspension"]),
         parameter_set=raw.get("parameter_set"),
-        refit=tuple(refit),
+        refit=refit,
         sensor=sensor,
         tolerance=tolerances(path, raw, SUSPENSION_FIELDS + OPTIONAL_SUSPENSION_FIELDS),
     )

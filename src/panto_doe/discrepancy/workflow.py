@@ -13,22 +13,20 @@ output folder and returns the JSON content.
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from panto_doe.discrepancy import outputs
 from panto_doe.discrepancy.candidates import restrict
-from panto_doe.discrepancy.case import Case, refit_specs
-from panto_doe.discrepancy.driven import driven_case
-from panto_doe.discrepancy.effects import PARAMETER_DRIFT, category, effects_for
-from panto_doe.discrepancy.experiment import Experiment, load_experiment
+from panto_doe.discrepancy.case import Case
+from panto_doe.discrepancy.effects import PARAMETER_DRIFT, category
 from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz, residual_fingerprint
-from panto_doe.discrepancy.fitting import FitResult, Problem
+from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.intervals import summary_entries
-from panto_doe.discrepancy.line_problem import line_case, review_line_outcome
+from panto_doe.discrepancy.kinds import EXPERIMENT_KINDS
+from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.measurement import GAIN, measurement_effects
-from panto_doe.discrepancy.plausibility import mechanism_checks
-from panto_doe.discrepancy.rig_problem import rig_fingerprint, rig_problem, rig_seeds
 from panto_doe.discrepancy.search import (
     DELTA_BIC_MARGIN,
     MIN_SYSTEMATIC_CLOSURE,
@@ -37,8 +35,6 @@ from panto_doe.discrepancy.search import (
     search,
 )
 from panto_doe.errors import InputError
-from panto_doe.model.parameters import load_parameter_set
-from panto_doe.resources import DEFAULT_PARAMETER_SET
 
 GAP_DEFINITION = (
     "nrmse: sqrt(max(mean(r^2) - sigma^2, 0)) / range(measured), r = measured - model with "
@@ -54,25 +50,6 @@ HEAD_VS_FRAME_FRICTION = (
     "(head friction acts on the strip mode near the dropper-passing frequency, frame friction "
     "on the span-frequency motion of the whole head) separate them."
 )
-
-
-def _rig_case(exp: Experiment) -> Case:
-    problem = rig_problem(exp)
-    fp = rig_fingerprint(exp, problem)
-    dotted = {name: f"head_suspension.{name}" for name in problem.base}
-    table = exp.runs[0].table
-    return Case(
-        problem,
-        effects_for(exp.kind),
-        rig_seeds(exp, problem, fp),
-        refit_specs(exp.path, exp.refit),
-        fp,
-        dotted,
-        plausible=mechanism_checks(
-            table["time_s"].to_numpy(), table["displacement_m"].to_numpy(), problem.base
-        ),
-        tolerance=exp.tolerance,
-    )
 
 
 def _candidate_rows(problem: Problem, outcome: SearchOutcome) -> list[dict]:
@@ -103,96 +80,7 @@ def _corrected_values(case: Case, outcome: SearchOutcome) -> dict[str, float]:
     return values
 
 
-def _given_paths(exp: Experiment, case: Case) -> set[str]:
-    """Dotted parameter paths whose values the experiment file states."""
-    if exp.kind == "line_test":
-        return set(exp.overrides)
-    return {case.dotted.get(name, name) for name in exp.suspension_given}
-
-
-def _corrected_parameter_set(
-    exp: Experiment, case: Case, values: dict[str, float], summary: dict
-) -> dict:
-    """Base parameter set with the corrected values; a YAML ``panto-doe simulate`` accepts."""
-    base = load_parameter_set(exp.parameter_set or DEFAULT_PARAMETER_SET)
-    flat = base.to_dict()
-    fitted = {*summary["fitted"], *exp.refit}
-    given = _given_paths(exp, case)
-    changed = {}
-    for name, value in values.items():
-        path = case.dotted.get(name, name)
-        if path not in flat or not (path in given or name in fitted or path in fitted):
-            continue  # a default of the rig model, not a measured value: the set's stays
-        if path == "head_suspension.end_stop_stiffness_N_per_m" and value == 0.0:
-            value = values.get("stiffness_N_per_m", flat["head_suspension.stiffness_N_per_m"])
-        if exp.kind != "line_test" and path.endswith("friction_regularisation_velocity_m_per_s"):
-            continue  # a numerical choice of each model, not a property of the suspension
-        changed[path] = float(value)
-    params: dict[str, dict] = {}
-    for path, value in flat.items():
-        group, key = path.split(".", 1)
-        if path in changed:
-            name = next((n for n, p in case.dotted.items() if p == path), path)
-            src = (
-                f"discrepancy: fitted ({summary['named_effect']}) to {exp.runs[0].data_path.name}"
-                if name in fitted or path in fitted
-                else f"experiment file {exp.path.name}"
-            )
-            params.setdefault(group, {})[key] = {"value": changed[path], "source": src}
-        else:
-            params.setdefault(group, {})[key] = {"value": value, "source": base.source(path)}
-    doc = {
-        "name": f"{base.name}_corrected",
-        "description": f"{base.name} corrected by the discrepancy workflow from {exp.path.name}: "
-        f"verdict {summary['verdict']}, named effect {summary['named_effect']}",
-        "parameters": params,
-    }
-    if exp.rig is not None:
-        doc["rig"] = {
-            "mass_kg": exp.rig.mass_kg,
-            "static_load_N": exp.rig.static_load_N,
-            "initial_compression_m": exp.rig.initial_compression_m,
-        }
-    return doc
-
-
-def _curves(
-    exp: Experiment, case: Case, base_fit: FitResult, corr: np.ndarray, base_pred: np.ndarray
-) -> list[dict]:
-    p = case.problem
-    curves = []
-    for c in np.unique(p.channel):
-        idx = p.channel == c
-        if exp.kind == "force_displacement":
-            x, xlabel = exp.runs[0].table["displacement_m"].to_numpy(), "displacement [m]"
-        else:
-            x, xlabel = p.t[idx], "time [s]"
-        ylabel = {"free_decay": "compression [m]", "force_displacement": "force [N]"}.get(
-            exp.kind, "contact force [N]"
-        )
-        curves.append(
-            {
-                "title": f"{exp.kind} channel {c}",
-                "x": x,
-                "xlabel": xlabel,
-                "ylabel": ylabel,
-                "measured": p.y[idx],
-                "base": base_pred[idx],
-                "corrected": corr[idx],
-            }
-        )
-    return curves
-
-
-def _build_case(exp: Experiment) -> Case:
-    if exp.kind == "driven":
-        return driven_case(exp)
-    if exp.kind == "line_test":
-        return line_case(exp)
-    return _rig_case(exp)
-
-
-def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
+def diagnose(exp: Any) -> tuple[Case, SearchOutcome]:
     """The decision part alone (no files): the case and the search outcome.
 
     Every kind's library is extended by the measurement-chain effects
@@ -200,7 +88,8 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
     by the force sensor's inertia where the problem states the sensed mass (line tests),
     then cut to the experiment's ``candidates:`` when it names some.
     """
-    case = _build_case(exp)
+    kind = EXPERIMENT_KINDS[exp.kind]
+    case = kind.build_case(exp)
     p = case.problem
     first = p.channel == p.channel[0]
     period = 1.0 / max(dominant_frequency_Hz(p.t[first], p.y[first]), 1e-9)
@@ -227,8 +116,7 @@ def diagnose(exp: Experiment) -> tuple[Case, SearchOutcome]:
         # a gain error within the sensor's declared accuracy (of its range) is no effect
         tolerance={GAIN: exp.sensor.bias_fraction, **case.tolerance},
     )
-    if exp.kind == "line_test":
-        review_line_outcome(exp, case.problem, outcome)
+    kind.review(exp, case.problem, outcome)
     return case, outcome
 
 
@@ -307,17 +195,14 @@ def run_discrepancy(
     p = case.problem
     base_pred = p.output(outcome.null.values)
     corr_pred = p.output(values)
-    hooks = case.hooks
-    if hooks is not None:
-        extra = hooks.summary(p, {**p.base, **outcome.null.values}, values, summary["named_effect"])
-        summary["notes"] = extra.pop("notes") + summary["notes"]
-        summary.update(extra)
-        doc, curves = hooks.corrected_doc(values, summary), hooks.curves(p, base_pred, corr_pred)
-        unit = hooks.unit
-    else:
-        doc = _corrected_parameter_set(exp, case, values, summary)
-        curves = _curves(exp, case, outcome.null, corr_pred, base_pred)
-        unit = "m" if exp.kind == "free_decay" else "N"
+    kind_outputs = case.outputs
+    extra = kind_outputs.summary(
+        p, {**p.base, **outcome.null.values}, values, summary["named_effect"]
+    )
+    summary["notes"] = extra.pop("notes") + summary["notes"]
+    summary.update(extra)
+    doc = kind_outputs.corrected_doc(values, summary)
+    curves = kind_outputs.curves(p, base_pred, corr_pred)
     if intervals and chosen:
         units = summary.get("parameter_units", {})
         summary.update(
@@ -326,7 +211,11 @@ def run_discrepancy(
     outputs.write_parameter_set(doc, out / "corrected_model.yaml")
     outputs.comparison_figure(curves, out / "comparison.png")
     outputs.fingerprint_figure(
-        p.t, outcome.null.residual, after.residual, unit, out / "residual_fingerprint.png"
+        p.t,
+        outcome.null.residual,
+        after.residual,
+        kind_outputs.unit,
+        out / "residual_fingerprint.png",
     )
     outputs.ranking_figure(summary["candidates"], DELTA_BIC_MARGIN, out / "candidate_ranking.png")
     outputs.write_json(summary, out / "discrepancy.json")
