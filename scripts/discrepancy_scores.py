@@ -44,8 +44,8 @@ import yaml
 
 from panto_doe.discrepancy.effect_types import Effect
 from panto_doe.discrepancy.effects import effects_for
-from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.line_problem import outcome_structure
+from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
     BASE,
