@@ -144,10 +144,11 @@ def _axis_experiment(folder: Path) -> Path:
 
 def _spring_experiment(folder: Path) -> Path:
     """A spring with a hidden cubic term (the driven generator), output error."""
-    # deferred: numpy and the generator load after the study runs
+    # deferred: numpy and the generator (a module of scripts/) load after the study runs
     import numpy as np
 
-    from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+    sys.path.insert(0, str(Path(__file__).parents[1] / "scripts"))
+    from generators.driven_generator import TrueSystem, generate, multisine
 
     rng = np.random.default_rng(5)
     truth = TrueSystem(**SPRING, progressive_stiffness_N_per_m3=8e4)

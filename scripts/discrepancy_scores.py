@@ -7,7 +7,7 @@ raw NRMSE shrink (noise left in) is printed as well.
 Every library effect × N seeds at random magnitudes in its physical range, negative
 controls (white and coloured noise), pairs, and out-of-library effects (sensor delay, low-pass), for
 both rig kinds. Data come from the Exudyn rig, the workflow fits the fast rig (see
-panto_doe.discrepancy.synthetic). Prints the table; ``--csv`` writes one row per case.
+generators.synthetic). Prints the table; ``--csv`` writes one row per case.
 Line tests (``--kinds line_test``): data from the full Exudyn pantograph model at 200 and
 250 km/h over 3 spans (synthetic.write_line_experiment), the line-test library's effects
 and the load cells' inertia (``sensor_inertia``, synthetic.LINE_SENSOR_EFFECTS; a single
@@ -41,13 +41,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
-
-from panto_doe.discrepancy.effect_types import Effect
-from panto_doe.discrepancy.effects import effects_for
-from panto_doe.discrepancy.line_problem import outcome_structure
-from panto_doe.discrepancy.loading import load_experiment
-from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
-from panto_doe.discrepancy.synthetic import (
+from generators.synthetic import (
     BASE,
     FE_LINE,
     LINE_SENSOR_EFFECTS,
@@ -57,6 +51,12 @@ from panto_doe.discrepancy.synthetic import (
     write_experiment,
     write_line_experiment,
 )
+
+from panto_doe.discrepancy.effect_types import Effect
+from panto_doe.discrepancy.effects import effects_for
+from panto_doe.discrepancy.line_problem import outcome_structure
+from panto_doe.discrepancy.loading import load_experiment
+from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.io import atomic_write_text
 

@@ -18,9 +18,9 @@ peaked at the resonance.
 from __future__ import annotations
 
 import numpy as np
+from generators.driven_generator import TrueSystem, multisine, simulate_exact
 
 from panto_doe.discrepancy.driven import simulate, simulate_substeps
-from panto_doe.discrepancy.driven_generator import TrueSystem, multisine, simulate_exact
 
 SYSTEM = {
     "mass_kg": 2.0,

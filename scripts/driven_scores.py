@@ -1,6 +1,6 @@
 """Hidden-effect score table of the ``driven`` kind on records of an independent generator.
 
-Records come from :mod:`panto_doe.discrepancy.driven_generator` (scipy DOP853, exact
+Records come from :mod:`generators.driven_generator` (scipy DOP853, exact
 Coulomb sticking, sharp end-stop kink — no code shared with the workflow's model). Each
 case hides one library effect (or none: the controls) in a mass–spring–damper driven by a
 random-phase multisine force, writes the record and an experiment file, and runs the
@@ -35,8 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
-
-from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+from generators.driven_generator import TrueSystem, generate, multisine
 
 #: base model declared to the workflow (and the generator's system before the hidden change)
 BASE = {

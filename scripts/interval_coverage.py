@@ -1,6 +1,6 @@
 """Coverage of the 95 % parameter intervals on records with known hidden values.
 
-Records of the independent driven generator (:mod:`panto_doe.discrepancy.driven_generator`,
+Records of the independent driven generator (:mod:`generators.driven_generator`,
 the cells and magnitudes of ``scripts/driven_scores.py``) with *coloured* position noise:
 an AR(1) process of the same RMS as the score table's white noise (ρ = ``--rho``, an
 integrated autocorrelation time (1 + ρ)/(1 − ρ) samples — the sensor's anti-alias filter
@@ -43,8 +43,7 @@ from driven_scores import (
     hidden,
     write_experiment,
 )
-
-from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+from generators.driven_generator import TrueSystem, generate, multisine
 
 
 def ar1(rng: np.random.Generator, n: int, rho: float, rms: float) -> np.ndarray:

@@ -4,14 +4,14 @@
 
 writes data/measurements/*.csv and *.truth.yaml (what is hidden, at which magnitude, the
 noise) and data/experiments/*.yaml (the experiment files the workflow reads). Rig data come
-from the Exudyn rig, line tests from the full model (panto_doe.discrepancy.synthetic).
+from the Exudyn rig, line tests from the full model (generators.synthetic).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from panto_doe.discrepancy.synthetic import Scenario, write_experiment, write_line_experiment
+from generators.synthetic import Scenario, write_experiment, write_line_experiment
 
 ROOT = Path(__file__).resolve().parents[1]
 MEASUREMENTS = ROOT / "data" / "measurements"

@@ -86,24 +86,24 @@ TABLES = {
     ),
     "driven_inverse_dynamics": Table(
         "driven_scores.py", ("--method", "inverse_dynamics", "--seeds", "10", "--controls", "20"),
-        INDEPENDENT.format("panto_doe.discrepancy.driven_generator"),
+        INDEPENDENT.format("scripts/generators/driven_generator.py"),
         ("driven_inverse_dynamics.csv",),
     ),
     "driven_output_error_50Hz": Table(
         "driven_scores.py",
         ("--method", "output_error", "--fs", "50", "--seeds", "10", "--controls", "20"),
-        INDEPENDENT.format("panto_doe.discrepancy.driven_generator"),
+        INDEPENDENT.format("scripts/generators/driven_generator.py"),
         ("driven_output_error_50Hz.csv",),
     ),
     "driven_output_error_500Hz": Table(
         "driven_scores.py",
         ("--method", "output_error", "--fs", "500", "--seeds", "10", "--controls", "20"),
-        INDEPENDENT.format("panto_doe.discrepancy.driven_generator"),
+        INDEPENDENT.format("scripts/generators/driven_generator.py"),
         ("driven_output_error_500Hz_preload_controls.csv", "driven_output_error_500Hz_others.csv"),
     ),
     "sensor_free_decay": Table(
         "sensor_scores.py", ("--seeds", "10"),
-        INDEPENDENT.format("panto_doe.discrepancy.rig_generator"), ("sensor_free_decay.csv",),
+        INDEPENDENT.format("scripts/generators/rig_generator.py"), ("sensor_free_decay.csv",),
     ),
 }  # fmt: skip
 

@@ -1,6 +1,6 @@
 """Score table of the measurement-chain effects on free decays from the independent rig generator.
 
-Records come from :mod:`panto_doe.discrepancy.rig_generator` (its own integrator, exact
+Records come from :mod:`generators.rig_generator` (its own integrator, exact
 sticking, sharp kinks, its own sensors — not the project's rig code); the base model given
 to the workflow is the generator's base rig. Cells (``--seeds`` records each, seeded):
 
@@ -44,18 +44,20 @@ GROUPS = {
 
 def _case(cell: str, rng: np.random.Generator):
     """(rig, sensor, truth) of one record of a cell, drawn from the cell's range."""
-    from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, natural_frequency_Hz
+    from generators.rig_generator import Sensor, TrueRig, natural_frequency_hz
 
     rig, sensor, truth = TrueRig(), Sensor(), {}
-    f_n = natural_frequency_Hz(rig)
+    f_n = natural_frequency_hz(rig)
     if cell == "delay":
         truth = {"delay_s": float(rng.uniform(0.01, 0.1) / f_n)}
         sensor = Sensor("delay", delay_s=truth["delay_s"])
     elif cell in ("lowpass1", "lowpass2"):
+        # the score table's column keeps its spelling, corner_Hz (a file field)
         truth = {"corner_Hz": float(rng.uniform(0.5, 3.0) * f_n)}
         if cell == "lowpass2":
             truth["damping_ratio"] = float(rng.uniform(0.5, 1.0))
-        sensor = Sensor("lag1" if cell == "lowpass1" else "lag2", **truth)
+        lag = {"corner_hz" if k == "corner_Hz" else k: v for k, v in truth.items()}
+        sensor = Sensor("lag1" if cell == "lowpass1" else "lag2", **lag)
     elif cell == "backlash":
         truth = {"backlash_half_gap_m": float(rng.uniform(3e-4, 1e-3))}
         rig = TrueRig(**truth)
@@ -74,7 +76,7 @@ def _case(cell: str, rng: np.random.Generator):
 def generate(out: Path, n_seeds: int, offset: int = 0) -> None:
     """Write every cell's records (CSV + experiment YAML) and ``manifest.csv``; ``offset``
     shifts the seeds of the random draws (fresh records), not the records' names."""
-    from panto_doe.discrepancy.rig_generator import experiment_blocks, record
+    from generators.rig_generator import experiment_blocks, record
 
     out.mkdir(parents=True, exist_ok=True)
     rows = []

@@ -260,7 +260,7 @@ def test_discrepancy_command(tmp_path: Path, capsys: pytest.CaptureFixture[str])
     """The command hands over to the workflow and writes its outputs: the record hides
     friction (the scenario's one effect), so the verdict is ``explained`` by friction (the
     workflow's scores on other records are tested in tests/discrepancy/)."""
-    from panto_doe.discrepancy.synthetic import Scenario, write_experiment
+    from generators.synthetic import Scenario, write_experiment
 
     experiment = write_experiment(
         Scenario(kind="free_decay", effects=("friction",), seed=3), tmp_path, tmp_path, "decay"

@@ -1,6 +1,6 @@
 """Independent generator of a motor-driven linear positioning axis (tests of the driven kind).
 
-Written apart from the workflow and from ``discrepancy/driven_generator.py``: no code shared
+Written apart from the workflow and from ``scripts/generators/driven_generator.py``: no code shared
 with either. The axis is ``m ẍ = u − C ẋ − F_c sign(ẋ)`` with exact Coulomb sticking (at
 ẋ = 0 the carriage stays while |u| ≤ F_c), under a digital PD position controller at the
 sampling rate: its force command u_k is computed from the encoder reading q_k and held

@@ -11,11 +11,11 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from generators.rig_generator import Sensor, TrueRig, experiment_blocks, record
 
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.effects import LIBRARY, ParamSpec
 from panto_doe.discrepancy.fitting import FINISH_COST_TOL, Problem, fit
-from panto_doe.discrepancy.rig_generator import Sensor, TrueRig, experiment_blocks, record
 from panto_doe.discrepancy.rig_problem import COARSE_STEP_S, rig_problem
 
 T_S = np.linspace(0.0, 10.0, 2000)

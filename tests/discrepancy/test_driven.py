@@ -10,6 +10,12 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from generators.driven_generator import (
+    TrueSystem,
+    generate,
+    multisine,
+    simulate_exact,
+)
 
 from panto_doe.cli import EXIT_BAD_INPUT, main
 from panto_doe.discrepancy import load_experiment
@@ -18,12 +24,6 @@ from panto_doe.discrepancy.driven import (
     gaussian,
     input_interpolation,
     simulate,
-)
-from panto_doe.discrepancy.driven_generator import (
-    TrueSystem,
-    generate,
-    multisine,
-    simulate_exact,
 )
 from panto_doe.discrepancy.workflow import diagnose, run_discrepancy
 from panto_doe.errors import InputError

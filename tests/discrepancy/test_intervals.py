@@ -15,10 +15,10 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from generators.driven_generator import TrueSystem, generate, multisine
 from scipy.stats import norm
 
 from panto_doe.cli import build_parser
-from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
 from panto_doe.discrepancy.effects import ParamSpec
 from panto_doe.discrepancy.fitting import Problem, fit
 from panto_doe.discrepancy.intervals import (

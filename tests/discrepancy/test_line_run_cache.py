@@ -3,8 +3,8 @@
 
 from __future__ import annotations
 
-from panto_doe.discrepancy import synthetic
-from panto_doe.discrepancy.synthetic import write_line_experiment
+from generators import synthetic
+from generators.synthetic import write_line_experiment
 
 
 def test_a_cached_run_gives_the_record_a_fresh_run_gives(tmp_path, monkeypatch):

@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from generators.synthetic import FE_LINE, LUMPED_LINE, write_line_experiment
 
 from panto_doe.cli import EXIT_OK, main
 from panto_doe.discrepancy import load_experiment
@@ -33,7 +34,6 @@ from panto_doe.discrepancy.line_problem import (
     spans_of_record,
 )
 from panto_doe.discrepancy.search import Candidate, SearchOutcome
-from panto_doe.discrepancy.synthetic import FE_LINE, LUMPED_LINE, write_line_experiment
 from panto_doe.model.run import middle_spans
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -6,6 +6,14 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
+from generators.rig_generator import (
+    Sensor,
+    TrueRig,
+    experiment_blocks,
+    natural_frequency_hz,
+    record,
+)
+from generators.synthetic import Scenario, write_experiment
 
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.effects import LIBRARY, category
@@ -23,16 +31,8 @@ from panto_doe.discrepancy.plausibility import (
     mechanism_checks,
     structure_at_dominant_frequency,
 )
-from panto_doe.discrepancy.rig_generator import (
-    Sensor,
-    TrueRig,
-    experiment_blocks,
-    natural_frequency_Hz,
-    record,
-)
 from panto_doe.discrepancy.rig_problem import rig_problem
 from panto_doe.discrepancy.search import _starts, _structured_gap, noise_resolution, systematic
-from panto_doe.discrepancy.synthetic import Scenario, write_experiment
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.errors import InputError
 
@@ -148,7 +148,7 @@ def test_sensor_lowpass_from_the_independent_generator_is_named_the_sensor(tmp_p
     recorded by the independent generator: named the sensor, corner within 2 % (noise
     0.2 % of the range on 1500 samples resolves τ to a fraction of a per cent)."""
     corner = np.sqrt(1000.0 / 0.8) / (2 * np.pi)
-    t, y = record(TrueRig(), Sensor("lag1", corner_Hz=corner), np.random.default_rng(3))
+    t, y = record(TrueRig(), Sensor("lag1", corner_hz=corner), np.random.default_rng(3))
     sensor = {"bias_fraction": 0.005, "drift_fraction": 0.005}
     outcome = diagnose(load_experiment(_experiment(tmp_path, y, t, sensor=sensor)))[1]
     assert outcome.verdict == "explained"
@@ -164,8 +164,8 @@ def test_sensor_lowpass2_fits_its_damping_ratio(tmp_path, damping_ratio):
     effect's fit, from its declared starts, recovers ζ within 0.02 — a tenth of the gap
     between the nearest common designs (Butterworth 0.707, Bessel 0.866), so the fitted
     value tells them apart — and the corner within 2 % (as the first-order test)."""
-    corner = natural_frequency_Hz(TrueRig())
-    sensor = Sensor("lag2", corner_Hz=corner, damping_ratio=damping_ratio)
+    corner = natural_frequency_hz(TrueRig())
+    sensor = Sensor("lag2", corner_hz=corner, damping_ratio=damping_ratio)
     t, y = record(TrueRig(), sensor, np.random.default_rng(5))
     declared = {"bias_fraction": 0.005, "drift_fraction": 0.005}
     problem = rig_problem(load_experiment(_experiment(tmp_path, y, t, sensor=declared)))

@@ -15,6 +15,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from generators.synthetic import RIG
 
 from panto_doe.discrepancy import rig_fast
 from panto_doe.discrepancy.rig_problem import (
@@ -23,7 +24,6 @@ from panto_doe.discrepancy.rig_problem import (
     STEP_ERROR_SHARE,
     fit_step_s,
 )
-from panto_doe.discrepancy.synthetic import RIG
 from panto_doe.model import rig as exudyn_rig
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.rig import RigConditions

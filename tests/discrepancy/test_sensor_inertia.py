@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import yaml
+from generators.synthetic import write_line_experiment
 
 from panto_doe.discrepancy import load_experiment
 from panto_doe.discrepancy.effects import category
@@ -22,7 +23,6 @@ from panto_doe.discrepancy.measurement import (
     measurement_effects,
 )
 from panto_doe.discrepancy.search import DELTA_BIC_MARGIN
-from panto_doe.discrepancy.synthetic import write_line_experiment
 from panto_doe.discrepancy.workflow import diagnose
 
 T = np.arange(0.0, 1.0, 2e-3)

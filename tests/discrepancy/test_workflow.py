@@ -10,10 +10,10 @@ import json
 
 import numpy as np
 import pytest
+from generators.synthetic import RIG, Scenario, write_experiment
 
 from panto_doe.discrepancy import load_experiment, run_discrepancy
 from panto_doe.discrepancy.search import noise_resolution, systematic
-from panto_doe.discrepancy.synthetic import RIG, Scenario, write_experiment
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.model import load_parameter_set
 from panto_doe.model import rig as exudyn_rig

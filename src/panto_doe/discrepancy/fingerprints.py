@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 
-def dominant_frequency_Hz(t: np.ndarray, x: np.ndarray) -> float:
+def dominant_frequency_hz(t: np.ndarray, x: np.ndarray) -> float:
     """Frequency of the largest Hann-windowed periodogram peak of x (mean removed) [Hz]."""
     x = np.asarray(x, float) - np.mean(x)
     if x.size < 8 or not np.any(x):
@@ -78,7 +78,7 @@ def free_decay_fingerprint(t: np.ndarray, y: np.ndarray, sigma: float) -> dict[s
             }
         )
     else:
-        out.update({"envelope": "none", "frequency_Hz": dominant_frequency_Hz(t, y)})
+        out.update({"envelope": "none", "frequency_Hz": dominant_frequency_hz(t, y)})
     return out
 
 
@@ -119,5 +119,5 @@ def residual_fingerprint(t: np.ndarray, residual: np.ndarray, y: np.ndarray) -> 
         "mean": float(np.mean(residual)),
         "rms": float(np.sqrt(np.mean(residual**2))),
         "nrmse": float(np.sqrt(np.mean(residual**2)) / rng),
-        "dominant_frequency_Hz": dominant_frequency_Hz(t, residual),
+        "dominant_frequency_Hz": dominant_frequency_hz(t, residual),
     }

@@ -151,7 +151,7 @@ def measurement_effects(
     )
 
 
-def corner_Hz(time_constant_s: float) -> float:
+def corner_hz(time_constant_s: float) -> float:
     """Corner frequency 1/(2π τ) of a low-pass of time constant τ [Hz] (inf for τ = 0)."""
     return float(np.inf) if time_constant_s <= 0 else 1.0 / (2.0 * np.pi * time_constant_s)
 

@@ -202,7 +202,7 @@ def _chain_text(fitted: dict[str, float]) -> str:
     parts = []
     for name, value in fitted.items():
         if name in (measurement.LOWPASS, measurement.LOWPASS2):
-            parts.append(f"corner {measurement.corner_Hz(value):.4g} Hz (τ = {value:.4g} s)")
+            parts.append(f"corner {measurement.corner_hz(value):.4g} Hz (τ = {value:.4g} s)")
         elif name == measurement.LOWPASS2_DAMPING:
             parts.append(f"damping ratio {value:.4g}")
         elif name == measurement.DELAY:

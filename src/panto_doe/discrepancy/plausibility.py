@@ -53,7 +53,7 @@ import numpy as np
 from scipy.signal import savgol_filter
 from scipy.stats import f as f_dist
 
-from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz
+from panto_doe.discrepancy.fingerprints import dominant_frequency_hz
 from panto_doe.discrepancy.fitting import noise_std
 from panto_doe.discrepancy.stribeck import EXCESS as STRIBECK_EXCESS
 from panto_doe.discrepancy.stribeck import VELOCITY as STRIBECK_VELOCITY
@@ -195,7 +195,7 @@ def structure_at_dominant_frequency(
     With ``input_response`` (``(δu, δy)``, :func:`input_noise_peak`) the peak the measured
     input's noise is expected to leave there is allowed.
     """
-    f0 = dominant_frequency_Hz(t, measured)
+    f0 = dominant_frequency_hz(t, measured)
     if f0 <= 0.0:
         return ""
     allowed = input_noise_peak(t, input_response, f0) if input_response is not None else 0.0

@@ -21,7 +21,7 @@ from panto_doe.discrepancy import outputs
 from panto_doe.discrepancy.candidates import restrict
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effects import PARAMETER_DRIFT, category
-from panto_doe.discrepancy.fingerprints import dominant_frequency_Hz, residual_fingerprint
+from panto_doe.discrepancy.fingerprints import dominant_frequency_hz, residual_fingerprint
 from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.intervals import summary_entries
 from panto_doe.discrepancy.kinds import EXPERIMENT_KINDS
@@ -92,7 +92,7 @@ def diagnose(exp: Any) -> tuple[Case, SearchOutcome]:
     case = kind.build_case(exp)
     p = case.problem
     first = p.channel == p.channel[0]
-    period = 1.0 / max(dominant_frequency_Hz(p.t[first], p.y[first]), 1e-9)
+    period = 1.0 / max(dominant_frequency_hz(p.t[first], p.y[first]), 1e-9)
     library = case.library + measurement_effects((p.kind,), period, p.sensed_mass_kg)
     library = restrict(library, exp.candidates)  # the experiment's candidates: (default all)
     if not library:  # e.g. sensor_inertia alone for a pantograph without strips

@@ -49,7 +49,7 @@ class TrueRig:
     top_stiffness_N_per_m: float = 1e7
 
 
-def natural_frequency_Hz(rig: TrueRig) -> float:
+def natural_frequency_hz(rig: TrueRig) -> float:
     """√(K/m) / 2π of the base rig [Hz] (5.63 Hz for the default)."""
     return float(np.sqrt(rig.stiffness_N_per_m / rig.mass_kg) / (2.0 * np.pi))
 
@@ -81,7 +81,7 @@ class Sensor:
 
     kind: str = "none"
     delay_s: float = 0.0
-    corner_Hz: float = 0.0
+    corner_hz: float = 0.0
     damping_ratio: float = 0.7
     noise_fraction: float = 0.002
     bias_fraction: float = 0.003
@@ -156,7 +156,7 @@ def sense(t: np.ndarray, z: np.ndarray, sensor: Sensor) -> np.ndarray:
     if sensor.kind == "delay":
         return np.interp(t - sensor.delay_s, t, z, left=z[0])
     h = float(t[1] - t[0])
-    w = 2.0 * np.pi * sensor.corner_Hz
+    w = 2.0 * np.pi * sensor.corner_hz
     s, ds = z[0], 0.0
     out = np.empty_like(z)
     for i in range(z.size):  # semi-implicit Euler at the fine step (ω h ≪ 1)
