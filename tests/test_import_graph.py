@@ -18,13 +18,14 @@ SHARED = "shared"
 #: The arrows allowed: package → packages it may import (besides itself and the shared
 #: modules). The model and the generic DOE package stand alone; the study drives both and
 #: hands its results to the report; the discrepancy workflow uses the model (and the DOE
-#: package); the report renders what it is handed (DOE plots); the CLI calls them all.
+#: package) and hands its page to the report's skeleton; the report renders what it is
+#: handed (DOE plots); the CLI calls them all.
 ALLOWED = {
     SHARED: set(),
     "doe": set(),
     "model": set(),
     "study": {"doe", "model", "report"},
-    "discrepancy": {"doe", "model"},
+    "discrepancy": {"doe", "model", "report"},
     "report": {"doe"},
     "cli": {"doe", "model", "study", "report", "discrepancy"},
 }

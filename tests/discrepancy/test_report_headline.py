@@ -67,6 +67,8 @@ def test_the_measured_vs_model_figure_comes_before_the_verdict_and_tables(tmp_pa
     figure.add_subplot().plot(np.arange(3))
     figure.savefig(tmp_path / "comparison.png")
     page = write_report(_summary(), tmp_path).read_text(encoding="utf-8")
-    order = [page.index(s) for s in ("headline", "comparison.png", "<h2>Verdict", "Candidates")]
+    body = page.split("<body>", 1)[1]  # the style and the contents name the sections too
+    sections = ("<ul class=headline", "comparison.png", "<h2>Verdict", "<h2>Candidates")
+    order = [body.index(s) for s in sections]
     assert order == sorted(order)
     assert "mass_kg" not in page.split("<h2>Candidates")[0]  # the record's quantity: mass

@@ -2,10 +2,8 @@
 
 from __future__ import annotations
 
-import base64
 import html
 import io
-import json
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +13,7 @@ from matplotlib.figure import Figure
 from panto_doe.discrepancy import measurement
 from panto_doe.discrepancy.effects import MEASUREMENT
 from panto_doe.io import atomic_write_bytes, atomic_write_text
+from panto_doe.report.page import image, write_page
 from panto_doe.units import simplified, split_unit
 
 FIGURES = ("comparison.png", "residual_fingerprint.png", "candidate_ranking.png")
@@ -84,23 +83,6 @@ def ranking_figure(candidates: list[dict], margin: float, out: Path) -> Path:
     ax.set(xlabel="ΔBIC against nothing missing (effective samples)", title="candidate ranking")
     ax.legend(fontsize=8)
     return atomic_write_bytes(out, _png(fig))
-
-
-def write_json(summary: dict, out: Path) -> Path:
-    """``discrepancy.json`` (NaN/inf written as null)."""
-
-    def clean(x):
-        if isinstance(x, dict):
-            return {k: clean(v) for k, v in x.items()}
-        if isinstance(x, list | tuple):
-            return [clean(v) for v in x]
-        if isinstance(x, float | np.floating):
-            return float(x) if np.isfinite(x) else None
-        if isinstance(x, np.integer):
-            return int(x)
-        return x
-
-    return atomic_write_text(out, json.dumps(clean(summary), indent=2) + "\n")
 
 
 def write_parameter_set(doc: dict, out: Path) -> Path:
@@ -360,8 +342,7 @@ def write_report(summary: dict, out_dir: Path) -> Path:
         "candidate_ranking.png": "Candidates by ΔBIC",
     }
     images = {
-        name: f'<h2>{titles[name]}</h2><img alt="{name}" src="data:image/png;base64,'
-        f'{base64.b64encode((out_dir / name).read_bytes()).decode()}"/>'
+        name: f"<h2>{titles[name]}</h2>" + image(out_dir / name, f"{titles[name]} ({name})")
         for name in FIGURES
         if (out_dir / name).is_file()
     }
@@ -396,34 +377,27 @@ def write_report(summary: dict, out_dir: Path) -> Path:
     fact_rows = "".join(
         f"<tr><th>{html.escape(k)}</th><td>{html.escape(str(v))}</td></tr>" for k, v in facts
     )
-    text = f"""<!DOCTYPE html><html><head><meta charset="utf-8">
-<title>Discrepancy — {html.escape(Path(summary["experiment"]).stem)}</title>
-<style>body{{font-family:system-ui,sans-serif;max-width:62em;margin:2em auto;color:#222}}
-h1{{font-size:1.5em}}h2{{font-size:1.15em;margin-top:1.6em}}
-td,th{{border:1px solid #ccc;padding:3px 8px;text-align:left;vertical-align:top}}
-td.n{{text-align:right;font-variant-numeric:tabular-nums}}
-table{{border-collapse:collapse;margin:0.8em 0}}img{{max-width:100%}}
-.verdict{{background:#f3f6fa;border-left:4px solid #36c;padding:0.6em 1em}}
-.headline{{font-size:1.15em;list-style:none;padding:0.6em 1em;border-left:4px solid #36c}}
-.headline li:first-child{{font-weight:bold}}
-</style></head><body>
-<h1>Discrepancy: {html.escape(Path(summary["experiment"]).stem)}</h1>
-<ul class=headline>{head}</ul>
-{first}
-<h2>Verdict</h2>
-<p class=verdict>{html.escape(verdict_sentence(summary))}</p>
-<table>{fact_rows}</table>
-{parameter_tables(summary)}
-<ul>{notes}</ul>
-<h2>Candidates</h2>
-<p>Named only with ΔBIC ≤ −{summary["margins"]["delta_bic"]:g} (effective samples), a better
-prediction of held-back blocks (ratio &lt; 1) and ≥ {summary["margins"]["systematic_closure"]:.0%}
-of the systematic gap closed.</p>
-<table><tr><th>candidate</th><th>ΔBIC</th><th>gap after</th><th>held-back RSS ratio</th>
-<th>fitted</th></tr>{rows}</table>
-{"<h2>What would separate the close candidates</h2><ul>" + seps + "</ul>" if seps else ""}
-{imgs}</body></html>"""
-    return atomic_write_text(out_dir / "report.html", text)
+    stem = html.escape(Path(summary["experiment"]).stem)
+    separations = f"<h2>What would separate the close candidates</h2><ul>{seps}</ul>"
+    sections = [
+        f"<h1>Discrepancy: {stem}</h1>",
+        f"<ul class=headline>{head}</ul>",
+        first,
+        "<h2>Verdict</h2>",
+        f"<p class=verdict>{html.escape(verdict_sentence(summary))}</p>",
+        f"<table class=summary>{fact_rows}</table>",
+        parameter_tables(summary),
+        f"<ul>{notes}</ul>",
+        "<h2>Candidates</h2>",
+        f"<p>Named only with ΔBIC ≤ −{summary['margins']['delta_bic']:g} (effective samples), "
+        "a better prediction of held-back blocks (ratio &lt; 1) and ≥ "
+        f"{summary['margins']['systematic_closure']:.0%} of the systematic gap closed.</p>",
+        "<table class=summary><tr><th>candidate</th><th>ΔBIC</th><th>gap after</th>"
+        f"<th>held-back RSS ratio</th><th>fitted</th></tr>{rows}</table>",
+        separations if seps else "",
+        imgs,
+    ]
+    return write_page(out_dir, f"Discrepancy — {stem}", sections)
 
 
 def _fmt(x) -> str:

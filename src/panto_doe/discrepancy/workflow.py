@@ -35,6 +35,7 @@ from panto_doe.discrepancy.search import (
     search,
 )
 from panto_doe.errors import InputError
+from panto_doe.io import write_json
 
 GAP_DEFINITION = (
     "nrmse: sqrt(max(mean(r^2) - sigma^2, 0)) / range(measured), r = measured - model with "
@@ -218,6 +219,6 @@ def run_discrepancy(
         out / "residual_fingerprint.png",
     )
     outputs.ranking_figure(summary["candidates"], DELTA_BIC_MARGIN, out / "candidate_ranking.png")
-    outputs.write_json(summary, out / "discrepancy.json")
+    write_json(out / "discrepancy.json", summary)
     outputs.write_report(summary, out)
     return summary
