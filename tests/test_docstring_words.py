@@ -1,7 +1,6 @@
 """Docstrings say what code does, not when it was measured or which issue asked for it:
 no timings (they go stale; results belong in docs/ with their command) and no issue
-numbers. The discrepancy package is left to its own review (its docstrings still carry
-some)."""
+numbers, in every package."""
 
 from __future__ import annotations
 
@@ -10,7 +9,6 @@ import re
 from pathlib import Path
 
 SOURCE = Path(__file__).parents[1] / "src" / "panto_doe"
-EXEMPT = ("discrepancy",)
 #: A timing (``0.4 s CPU``, ``25 ms of CPU``, ``1.3x faster``, ``5-10 % faster``) or an
 #: issue reference (``issue 29``, ``issue #29``).
 STALE = re.compile(
@@ -32,8 +30,6 @@ def _stale_lines() -> list[str]:
     found = []
     for path in sorted(SOURCE.rglob("*.py")):
         relative = path.relative_to(SOURCE)
-        if relative.parts[0] in EXEMPT:
-            continue
         for line, text in _docstrings(ast.parse(path.read_text(encoding="utf-8"))):
             found += [f"{relative}:{line}: {m.group(0)}" for m in STALE.finditer(text)]
     return found

@@ -188,8 +188,8 @@ HALF_GAIN_SIGMA_S = float(np.sqrt(2 * np.log(2)) / (2 * np.pi))
 #: Narrowest width of the filter L [samples].
 MIN_WIDTH_SAMPLES = 1.5
 #: Output error: friction regularisation velocity as a share of the velocity range (the
-#: tanh law reaches 76 % of F at v_reg; a stuck mass creeps at ≲ v_reg). 10⁻³: at 10⁻⁶ a
-#: Silverbox simulation took 1.2 s instead of 0.03 s (stiff Newton solves), for a law that
+#: tanh law reaches 76 % of F at v_reg; a stuck mass creeps at ≲ v_reg). 10⁻³: a smaller
+#: share makes the regularised law stiffer and the simulation costlier, for a law that
 #: differs from Coulomb's only within a thousandth of the speeds the record reaches.
 V_REG_SHARE = 1e-3
 #: Output error: ω h of the integration step (Störmer–Verlet's relative frequency error is

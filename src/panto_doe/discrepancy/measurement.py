@@ -22,7 +22,7 @@ carries a mass the model's acceleration shows (line tests):
   force of a line test. The contact force of a line test is measured by load cells under
   each collector strip plus accelerometers on it (EN 50317 practice): the strip's mass m_s
   above the cells needs force to accelerate, so by Newton's law for that mass the cells read
-  ``F_cells = F_contact + m_s a`` (a the strip's vertical acceleration, z up — the issue's
+  ``F_cells = F_contact + m_s a`` (a the strip's vertical acceleration, z up — the same as
   ``F_contact − m a`` with a taken downward), and the record is corrected by subtracting
   ``m_corr a``. A record left uncorrected, or corrected with a wrong mass, therefore differs
   from the contact force by ``m a``, m = m_s − m_corr: positive when under-corrected (m_s

@@ -125,7 +125,7 @@ class SearchOutcome:
 
 
 def nrmse(problem: Problem, result: FitResult) -> float:
-    """Gap: RMS of the model error over the range of the measurement (the NRMSE of the issue).
+    """Gap: RMS of the model error over the range of the measurement (NRMSE).
 
     The model error is measured − model with the sensor bias and drift removed (within the
     declared accuracy, the same for every model); its mean square, less the white-noise
