@@ -20,7 +20,7 @@ import time
 from functools import partial
 
 from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.driven import parameter_units
+from panto_doe.discrepancy.driven.schema import parameter_units
 from panto_doe.discrepancy.intervals import summary_entries
 from panto_doe.discrepancy.outputs import interval_text
 from panto_doe.discrepancy.workflow import diagnose

@@ -1,9 +1,9 @@
 """How much of output_error's misfit on a coarse record is the force between samples.
 
 The generator's force is a smooth multisine; the workflow's integrator
-(:func:`panto_doe.discrepancy.driven.simulate`) sees it only at the samples and reconstructs
-it in between (:mod:`panto_doe.discrepancy.resample`). With the true parameters of the score
-table's base system (m 2 kg, K 2000 N/m, C 20 Ns/m; control seed 6000 of
+(:func:`panto_doe.discrepancy.driven.law.position_response`) sees it only at the samples
+and reconstructs it in between (:mod:`panto_doe.discrepancy.resample`). With the true
+parameters of the score table's base system (m 2 kg, K 2000 N/m, C 20 Ns/m; control seed 6000 of
 scripts/driven_scores.py), this prints the RMS of model minus exact response over the
 position noise of the score table (0.05 % of the range), with the sampled force held linear,
 reconstructed band-limited, with the exact force at every sub-step, and — the floor no
@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from generators.driven_generator import TrueSystem, multisine, simulate_exact
 
-from panto_doe.discrepancy.driven import simulate, simulate_substeps
+from panto_doe.discrepancy.driven.law import position_response, position_response_fine
 
 SYSTEM = {
     "mass_kg": 2.0,
@@ -56,14 +56,14 @@ def misfit(fs_hz: float) -> dict[str, float]:
     out = {}
     for hold in HOLDS:
         if hold == "exact":
-            y = simulate_substeps(SYSTEM, u(fine_t), dt, x[0], 0.0, SUBSTEPS, span, 1e-3, 2e-4)
+            y = position_response_fine(SYSTEM, u(fine_t), dt, x[0], 0.0, SUBSTEPS, span, 1e-3, 2e-4)
         else:
             force = u(t)
             if hold == "noisy":
                 spread = FORCE_NOISE * np.ptp(force)
                 force = force + np.random.default_rng(1).normal(0.0, spread, force.size)
             how = "linear" if hold == "linear" else "bandlimited"
-            y = simulate(SYSTEM, force, dt, x[0], 0.0, SUBSTEPS, span, 1.0, 1e-3, 2e-4, how)
+            y = position_response(SYSTEM, force, dt, x[0], 0.0, SUBSTEPS, span, 1e-3, 2e-4, how)
         out[hold] = float(np.sqrt(np.mean((y - x) ** 2)) / noise)
     return out
 

@@ -12,7 +12,7 @@ workflow's decision part (``diagnose``).
         --out data/experiments/discrepancy_scores/driven_output_error_50Hz.csv
 
 ``--fs`` is the sampling rate of the records: the default 500 Hz gives ≈ 62 samples per
-period at the motion's 99 % bandwidth (driven.samples_per_period, measured on seeds 5000
+period at the motion's 99 % bandwidth (driven.spectra.samples_per_period, measured on seeds 5000
 and 6000), 50 Hz ≈ 6, as coarse as the Silverbox record (README). The generator
 integrates each record on its own, so only the sampling changes (and with it the number of
 samples: 20 s at 50 Hz is 1000).
@@ -110,7 +110,7 @@ def run_case(args: tuple[str, int, str, float]) -> dict:
     """Generate one record, diagnose it and judge the outcome against the hidden truth."""
     effect, seed, method, fs_hz = args
     from panto_doe.discrepancy import load_experiment
-    from panto_doe.discrepancy.driven import samples_per_period
+    from panto_doe.discrepancy.driven.spectra import samples_per_period
     from panto_doe.discrepancy.workflow import diagnose
 
     rng = np.random.default_rng(seed)

@@ -69,7 +69,7 @@ def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
     sys_ = TrueSystem(**{**BASE, **change})
     truth = {**change, "mass_kg": BASE["mass_kg"]}
     if "end_stop_stiffness_N_per_m" in change:  # the generator's K_B adds to K beyond S; the
-        # workflow's law (driven.py, f = … + (K_B − K) ramp(x − S)) names the total K_B
+        # workflow's law (driven/law.py, f = … + (K_B − K) ramp(x − S)) names the total K_B
         truth["end_stop_stiffness_N_per_m"] += BASE["stiffness_N_per_m"]
     u = multisine(rng, 0.5, 15.0, FORCE_RMS_N)
     rec = generate(sys_, u, DURATION_S, fs_hz, rng, FORCE_NOISE, 0.0, BIAS, DRIFT)

@@ -19,12 +19,9 @@ from generators.driven_generator import (
 
 from panto_doe.cli import EXIT_BAD_INPUT, main
 from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.driven import (
-    InverseDynamics,
-    gaussian,
-    input_interpolation,
-    simulate,
-)
+from panto_doe.discrepancy.driven.filtering import InverseDynamics, gaussian
+from panto_doe.discrepancy.driven.law import position_response
+from panto_doe.discrepancy.driven.problem import input_interpolation
 from panto_doe.discrepancy.workflow import diagnose, run_discrepancy
 from panto_doe.errors import InputError
 
@@ -140,7 +137,7 @@ def test_output_error_integrator_converges_to_the_exact_response() -> None:
     exact = generate(TrueSystem(**truth), _Sampled(rec.t, rec.u, 100.0), 4.0, 500.0, rng, 0, 0)
     errs = []
     for n_sub in (2, 4, 8):
-        x = simulate(
+        x = position_response(
             {
                 **SPRING,
                 **ZERO,
@@ -154,7 +151,6 @@ def test_output_error_integrator_converges_to_the_exact_response() -> None:
             0.0,
             n_sub,
             (rec.x.min(), rec.x.max()),
-            3.0,
             1e-6,
             1e-4,
         )
@@ -316,7 +312,7 @@ def test_free_decay_in_mm_under_an_m_column_is_bad_input(tmp_path: Path, capsys)
 
 
 def test_compiled_dissipative_part_is_the_project_law() -> None:
-    from panto_doe.discrepancy.driven import smooth_force
+    from panto_doe.discrepancy.driven.law import smooth_force
     from panto_doe.discrepancy.verlet import analytic_dissipative
 
     values = {**SPRING, **ZERO, "quadratic_damping_Ns2_per_m2": 7.0, "friction_N": 0.0}
@@ -336,7 +332,7 @@ def test_output_error_friction_follows_exact_sticking() -> None:
     rng = np.random.default_rng(0)
     exact = generate(TrueSystem(**truth), _Sampled(rec.t, rec.u, 100.0), 3.0, 500.0, rng, 0, 0)
     v_range = np.ptp(np.gradient(exact.x_true, 0.002))
-    x = simulate(
+    x = position_response(
         {**SPRING, **ZERO, "friction_N": 3.0, "force_bias_N": 0.0, "force_drift_N": 0.0},
         rec.u,
         0.002,
@@ -344,7 +340,6 @@ def test_output_error_friction_follows_exact_sticking() -> None:
         0.0,
         8,
         (rec.x.min(), rec.x.max()),
-        v_range,
         1e-3 * v_range,
         1e-4,
     )

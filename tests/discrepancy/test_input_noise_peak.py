@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from panto_doe.discrepancy.driven import noise_std_above_band
+from panto_doe.discrepancy.driven.spectra import noise_std_above_band
 from panto_doe.discrepancy.effects import Effect, ParamSpec
 from panto_doe.discrepancy.fitting import Problem, evaluate, noise_std
 from panto_doe.discrepancy.plausibility import structure_at_dominant_frequency

@@ -20,12 +20,9 @@ import yaml
 from scipy.integrate import solve_ivp
 
 from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.driven import (
-    bandwidth_Hz,
-    driven_case,
-    inverse_dynamics_width,
-    noise_level,
-)
+from panto_doe.discrepancy.driven import driven_case
+from panto_doe.discrepancy.driven.filtering import inverse_dynamics_width
+from panto_doe.discrepancy.driven.spectra import bandwidth_hz, noise_level
 from panto_doe.discrepancy.fitting import fit
 from panto_doe.discrepancy.workflow import diagnose
 
@@ -109,8 +106,8 @@ def test_inverse_dynamics_filter_passes_the_force_band() -> None:
     rec = AXIS.record(AXIS.Axis(), 1)
     u, x = rec["force_N"], rec["position_m"]
     width, cutoff = inverse_dynamics_width(u, x, 1e-3)
-    assert bandwidth_Hz(u, 1e-3) > 10 * bandwidth_Hz(x, 1e-3)
-    assert cutoff == pytest.approx(bandwidth_Hz(u, 1e-3), rel=1e-9)
+    assert bandwidth_hz(u, 1e-3) > 10 * bandwidth_hz(x, 1e-3)
+    assert cutoff == pytest.approx(bandwidth_hz(u, 1e-3), rel=1e-9)
     # exp(−(2π f σ dt)²/2) = ½ at the cut-off
     assert np.exp(-((2 * np.pi * cutoff * width * 1e-3) ** 2) / 2) == pytest.approx(0.5)
 
@@ -162,7 +159,7 @@ def test_coulomb_friction_named_on_the_positioning_axis(tmp_path: Path, seed: in
 def test_channel_timing_refitted_within_one_sample(tmp_path: Path) -> None:
     """The generator's force is a command held over the interval after its sample, so it
     acts on average half a sample (0.5 ms) after its time stamp: the base fit of a
-    frictionless record refits the force channel's timing (driven.timing_spec) near −0.5 ms
+    frictionless record refits the force channel's timing (driven.library.timing_spec) near −0.5 ms
     (within 0.2 ms: the controller reacts to the encoder's steps, so position noise and
     force are correlated) and the declared bound of one sample, ±1 ms, is not reached."""
     case = driven_case(load_experiment(_experiment(tmp_path, 0.0, 4, 6000)))
