@@ -122,14 +122,10 @@ def _write_driven(folder: Path, name: str, table: dict, doc: dict) -> Path:
 
 def _axis_experiment(folder: Path) -> Path:
     """The positioning axis of tests/discrepancy (Coulomb friction hidden), inverse dynamics."""
-    # deferred: the generator is a test helper, loaded from its file
-    import importlib.util
+    # deferred: the generator is a test helper, importable from its folder
+    sys.path.insert(0, str(Path(__file__).parents[1] / "tests" / "discrepancy"))
+    import positioning_axis as axis
 
-    source = Path(__file__).parents[1] / "tests" / "discrepancy" / "positioning_axis.py"
-    spec = importlib.util.spec_from_file_location("positioning_axis", source)
-    axis = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = axis  # dataclasses look their module up
-    spec.loader.exec_module(axis)
     record = axis.record(axis.Axis(), 7, n=AXIS_SAMPLES)
     table = {c: record[c] for c in ("time_s", "force_N", "position_m")}
     system = {**SPRING, "mass_kg": 90.0, "stiffness_N_per_m": 0.0}
