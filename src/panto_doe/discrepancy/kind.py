@@ -10,12 +10,25 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from panto_doe.discrepancy.case import Case
 from panto_doe.discrepancy.effect_types import Effect
+from panto_doe.discrepancy.experiment_file import Run, SensorPrior
 from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.search import SearchOutcome
+
+
+class KindExperiment(Protocol):
+    """What the workflow reads of every kind's validated experiment (the rest is the
+    kind's own)."""
+
+    path: Path
+    kind: str
+    runs: tuple[Run, ...]
+    refit: tuple[str, ...]
+    sensor: SensorPrior
+    candidates: tuple[str, ...]
 
 
 def no_review(exp: Any, problem: Problem, outcome: SearchOutcome) -> None:
@@ -51,7 +64,7 @@ class ExperimentKind:
     """
 
     name: str
-    load: Callable[[Path, dict], Any]
+    load: Callable[[Path, dict], KindExperiment]
     build_case: Callable[[Any], Case]
     candidates: Callable[[], tuple[Effect, ...]]
     senses_mass: bool = False

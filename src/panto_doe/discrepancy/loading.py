@@ -13,16 +13,16 @@ from __future__ import annotations
 import dataclasses
 import re
 from pathlib import Path
-from typing import Any
 
 from panto_doe.discrepancy.candidates import check_candidates
 from panto_doe.discrepancy.experiment_file import field_error, mapping
+from panto_doe.discrepancy.kind import KindExperiment
 from panto_doe.discrepancy.kinds import EXPERIMENT_KINDS
 from panto_doe.errors import InputError
 from panto_doe.yamlsource import load_yaml
 
 
-def load_experiment(path: str | Path) -> Any:
+def load_experiment(path: str | Path) -> KindExperiment:
     """Read and validate an experiment YAML; raise InputError on any bad field, with the
     line of that field in the file (or the line and column of a measurement CSV)."""
 
@@ -52,7 +52,7 @@ def _field_path(name: str) -> tuple[str | int, ...]:
     return tuple(p for p in path if p != "")
 
 
-def _experiment(path: Path, raw: object) -> Any:
+def _experiment(path: Path, raw: object) -> KindExperiment:
     """Validate the parsed document of the experiment file ``path`` by its kind's loader;
     ``candidates:`` (the effects to search, every kind) is checked against the kind's
     candidate effects."""

@@ -13,7 +13,6 @@ output folder and returns the JSON content.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -24,6 +23,7 @@ from panto_doe.discrepancy.effects import PARAMETER_DRIFT, category
 from panto_doe.discrepancy.fingerprints import dominant_frequency_hz, residual_fingerprint
 from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.intervals import summary_entries
+from panto_doe.discrepancy.kind import KindExperiment
 from panto_doe.discrepancy.kinds import EXPERIMENT_KINDS
 from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.measurement import GAIN, measurement_effects
@@ -81,7 +81,7 @@ def _corrected_values(case: Case, outcome: SearchOutcome) -> dict[str, float]:
     return values
 
 
-def diagnose(exp: Any) -> tuple[Case, SearchOutcome]:
+def diagnose(exp: KindExperiment) -> tuple[Case, SearchOutcome]:
     """The decision part alone (no files): the case and the search outcome.
 
     Every kind's library is extended by the measurement-chain effects
