@@ -131,23 +131,28 @@ class _Sampled:
         return np.interp(tt, self.t, self.u)
 
 
-def test_output_error_integrator_converges_to_the_exact_response() -> None:
+@pytest.mark.parametrize(
+    "term",
+    [
+        {"progressive_stiffness_N_per_m3": 1e5},
+        # 15 N at 1.5 m/s beside C ẋ's 30 N (scripts/driven_scores.py's range); the
+        # dissipative half-steps both implicit made this first order
+        {"quadratic_damping_Ns2_per_m2": 7.0},
+    ],
+    ids=["cubic_spring", "quadratic_damping"],
+)
+def test_output_error_integrator_converges_to_the_exact_response(term: dict) -> None:
     """Sub-stepped Verlet against DOP853 driven by the same piecewise-linear force: second
-    order in the sub-step, < 1e-4 of the travel at 8 sub-steps (ω dt = 0.063 here)."""
-    truth = {**SPRING, "progressive_stiffness_N_per_m3": 1e5}
+    order in the sub-step (error ratio > 3 per halving, 4 in theory, 2 for a first-order
+    scheme), < 1e-4 of the travel at 8 sub-steps (ω dt = 0.063 here)."""
+    truth = {**SPRING, **term}
     rec = _record(truth, 2, duration=4.0, force=0, position=0, bias=0, drift=0)
     rng = np.random.default_rng(0)
     exact = generate(TrueSystem(**truth), _Sampled(rec.t, rec.u, 100.0), 4.0, 500.0, rng, 0, 0)
     errs = []
     for n_sub in (2, 4, 8):
         x = simulate(
-            {
-                **SPRING,
-                **ZERO,
-                "progressive_stiffness_N_per_m3": 1e5,
-                "force_bias_N": 0.0,
-                "force_drift_N": 0.0,
-            },
+            {**SPRING, **ZERO, **term, "force_bias_N": 0.0, "force_drift_N": 0.0},
             rec.u,
             0.002,
             exact.x_true[0],

@@ -65,9 +65,9 @@ and leaves several times the position noise at the true parameters,
 acquisition, no ringing next to steps). The band-limited one assumes the record's force
 was band-limited below the Nyquist frequency (an anti-aliased acquisition); a drive switched
 by a digital controller and recorded without anti-aliasing is not, and wants ``linear``.
-Störmer–Verlet, the damping C ẋ by the trapezoidal rule (second order); with friction
-or quadratic damping both velocity half-steps linearly implicit in the dissipative force
-(first order), ``substeps`` steps per sample
+Störmer–Verlet, the dissipative force (damping, friction, quadratic damping) by the
+trapezoidal rule, its implicit half linearly implicit (second order), ``substeps`` steps
+per sample
 (default: ω h ≤ :data:`OMEGA_STEP`, ω the fastest natural frequency of the base law). A
 force-sensor bias and drift, bounded as declared, are input parameters of every model.
 Needs a restoring force (or the position wanders with any force error).
@@ -735,16 +735,17 @@ def _dissipative(v, damping, quadratic, friction, v_reg):
 
 @numba.njit(cache=True)
 def _half_step(v, rhs, half_h, mass, damping, quadratic, friction, v_reg, first):
-    """Velocity half-step. Dissipative law C ẋ alone: explicit in the first half, implicit
-    in the second — the trapezoidal rule on C ẋ, second order (tests/discrepancy/
-    test_driven.py). With friction or c2: linearly implicit (one Newton step of
-    m (v − v_old) + h/2 F_d(v) = h/2 rhs from v_old), stable for the stiff regularised
-    friction without iterations; first order."""
-    if friction == 0.0 and quadratic == 0.0:
-        if first:
-            return v + half_h * (rhs - damping * v) / mass
-        return (mass * v + half_h * rhs) / (mass + half_h * damping)
+    """Velocity half-step, explicit in the dissipative force in the first half and linearly
+    implicit in the second (one Newton step of m (v − v_old) + h/2 F_d(v) = h/2 rhs from
+    v_old): the trapezoidal rule on F_d, second order for every law (one Newton step leaves
+    an O(h³) local error) and A-stable, so the stiff regularised friction needs no
+    iterations. For C ẋ alone the second half is exactly implicit. Implicit in both halves
+    (backward Euler twice) is first order: at ω h = 0.05 it biases the refitted mass of the
+    50 Hz records of scripts/interval_coverage.py by −0.5 % beside quadratic damping, 8 ×
+    its 95 % interval."""
     fd, dfd = _dissipative(v, damping, quadratic, friction, v_reg)
+    if first:
+        return v + half_h * (rhs - fd) / mass
     return v + half_h * (rhs - fd) / (mass + half_h * dfd)
 
 
