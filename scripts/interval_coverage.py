@@ -22,8 +22,11 @@ from __future__ import annotations
 
 import argparse
 import csv
+import resource
+import signal
 import sys
 import tempfile
+import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
@@ -55,6 +58,32 @@ def ar1(rng: np.random.Generator, n: int, rho: float, rms: float) -> np.ndarray:
     for i in range(1, n):
         e[i] = rho * e[i - 1] + w[i]
     return e
+
+
+class CpuLimit(Exception):
+    """A record's process reached its CPU bound (``--cpu-seconds``)."""
+
+
+def _raise_cpu_limit(signum, frame) -> None:
+    raise CpuLimit
+
+
+def run_bounded(args: tuple[str, int, str, float, float, float]) -> list[dict]:
+    """:func:`run_case` in a process of its own (the pool starts one per record) bounded to
+    ``cpu_s`` CPU seconds (RLIMIT_CPU: SIGXCPU at the bound, a kill a minute later); one
+    row ``named: cpu_limit`` when the bound is reached. Every row has the record's CPU time."""
+    *case, cpu_s = args
+    if cpu_s > 0:
+        signal.signal(signal.SIGXCPU, _raise_cpu_limit)
+        used = int(time.process_time()) + 1
+        resource.setrlimit(resource.RLIMIT_CPU, (used + int(cpu_s), used + int(cpu_s) + 60))
+    start = time.process_time()
+    try:
+        rows = run_case(tuple(case))
+    except CpuLimit:
+        rows = [{"hidden": case[0], "seed": case[1], "named": "cpu_limit"}]
+    cpu = round(time.process_time() - start, 1)
+    return [{**row, "cpu_s": cpu} for row in rows]
 
 
 def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
@@ -136,6 +165,9 @@ def main(argv=None) -> int:
     ap.add_argument("--rho", type=float, default=0.8, help="AR(1) coefficient of the noise")
     ap.add_argument("--effects", default=",".join(EFFECTS))
     ap.add_argument("--workers", type=int, default=1)
+    ap.add_argument(
+        "--cpu-seconds", type=float, default=360.0, help="CPU bound of a record (0: none)"
+    )
     ap.add_argument("--csv", type=Path, default=None)
     ap.add_argument("--merge", nargs="*", type=Path, default=None, help="print the table of CSVs")
     args = ap.parse_args(argv)
@@ -144,13 +176,13 @@ def main(argv=None) -> int:
         return 0
     effects = [e for e in args.effects.split(",") if e]
     cases = [
-        (e, 7000 + 100 * EFFECTS.index(e) + s, args.method, args.fs, args.rho)
+        (e, 7000 + 100 * EFFECTS.index(e) + s, args.method, args.fs, args.rho, args.cpu_seconds)
         for s in range(args.first_seed, args.first_seed + args.seeds)
         for e in effects
     ]
     rows: list[dict] = []
-    with ProcessPoolExecutor(args.workers) as pool:
-        for out in pool.map(run_case, cases):
+    with ProcessPoolExecutor(args.workers, max_tasks_per_child=1) as pool:
+        for out in pool.map(run_bounded, cases):
             rows += out
             print(out, flush=True)
             if args.csv:  # after every record: a run stopped early keeps what it has

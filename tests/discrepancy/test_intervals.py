@@ -22,6 +22,7 @@ from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisi
 from panto_doe.discrepancy.effects import ParamSpec
 from panto_doe.discrepancy.fitting import Problem, fit
 from panto_doe.discrepancy.intervals import (
+    NARROW_WIDTH,
     NUISANCE,
     Z95,
     parameter_intervals,
@@ -112,6 +113,8 @@ def test_collinear_pair_and_absent_term_are_not_identifiable():
     result = fit(problem, SPECS, [{"a": 1.0, "b": 0.0}])
     unc = parameter_intervals(problem, SPECS, result, {}, {"a": "effect", "b": NUISANCE})
     assert abs(unc.correlation[0, 1]) > 0.95
+    # wide as well as correlated: each interval is wider than NARROW_WIDTH of its value
+    assert all(p.hi - p.lo > NARROW_WIDTH * abs(p.value) for p in unc.parameters)
     assert [p.identifiable for p in unc.parameters] == [False, False]
     assert "correlated beyond 0.95 with b" in unc.parameters[0].why
     # b's interval contains 0, but a nuisance parameter is judged by correlation only
@@ -129,6 +132,31 @@ def test_collinear_pair_and_absent_term_are_not_identifiable():
     unc = parameter_intervals(alone, SPECS, res, {}, {"a": "effect", "b": "effect"})
     assert unc.parameters[0].identifiable
     assert "contains 0 (the term absent)" in unc.parameters[1].why  # the true b is 0
+
+
+def test_a_correlated_pair_with_narrow_intervals_is_identified_jointly():
+    """The same near-collinear pair as above on a record 300 × less noisy: the correlation
+    (the columns' alone, as in any linear model) is unchanged beyond 0.95, but each
+    marginal interval is narrow (≤ NARROW_WIDTH of its value), so each is identified and
+    the correlation is reported beside it; the same record with the noise back is not."""
+    twin = COLUMNS["a"] + 0.02 * np.cos(2 * np.pi * F_SLOW_HZ * T)
+    columns = {"a": COLUMNS["a"], "b": twin}
+    truth = {"a": 1.0, "b": 1.0}
+    noise = _ar1(np.random.default_rng(11), 0.3)
+    flags = {}
+    for share in (1.0 / 300.0, 1.0):
+        problem = _problem(_problem(np.zeros(N), columns).predict(truth) + share * noise, columns)
+        result = fit(problem, SPECS, [truth])
+        unc = parameter_intervals(problem, SPECS, result, {}, {"a": "effect", "b": "effect"})
+        assert abs(unc.correlation[0, 1]) > 0.95
+        flags[share] = [
+            (p.identifiable, p.hi - p.lo <= NARROW_WIDTH * abs(p.value)) for p in unc.parameters
+        ]
+        if share < 1.0:
+            assert [p.correlated_with for p in unc.parameters] == [("b",), ("a",)]
+            assert unc.parameters[0].as_dict()["correlated_with"] == ["b"]
+    assert flags[1.0 / 300.0] == [(True, True)] * 2
+    assert flags[1.0] == [(False, False)] * 2
 
 
 def test_summary_entries_and_the_verdict_say_when_the_effect_is_not_identifiable():

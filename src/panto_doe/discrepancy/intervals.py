@@ -24,8 +24,13 @@ A parameter is *not identifiable from this record* when its interval contains th
 which its term is absent (``ParamSpec.off``: 0, a sensor gain 1; tested for the named
 effect's parameters and the declared refits, not for the nuisance every model carries:
 sensor bias, initial state), when it is correlated beyond :data:`MAX_CORRELATION` with
-another fitted parameter, or when its interval fills the fit's bounds (a direction the
-record does not fix: a preload beside the force sensor's bias, one constant force).
+another fitted parameter *and* its own interval is wide (wider than :data:`NARROW_WIDTH` of
+its value), or when its interval fills the fit's bounds (a direction the record does not
+fix: a preload beside the force sensor's bias, one constant force). A narrow interval is
+identified whatever its correlations: the marginal interval is the projection of the joint
+confidence region, so a partner's freedom is already in it (the Silverbox record fixes its
+mass and stiffness to ±0.01 % each although they are correlated beyond 0.95); such a
+correlation is reported beside the interval (``correlated_with``), not as a failure.
 
 References
 ----------
@@ -57,6 +62,11 @@ Z95 = 1.959963984540054
 #: A pair correlated beyond this cannot be told apart from the record (it fixes only a
 #: combination of the two).
 MAX_CORRELATION = 0.95
+#: An interval (hi − lo) at most this share of |value| fixes the value on its own, however
+#: the parameter correlates with others: the non-vacuous width of the coverage target (the
+#: median 95 % width ≤ 20 % of the value, scripts/interval_coverage.py), i.e. the value
+#: known to ±10 %.
+NARROW_WIDTH = 0.2
 #: Central-difference step as a share of max(scale, |value|): the fit's own step
 #: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps would
 #: differentiate the tabulated simulation's interpolation noise.
@@ -89,6 +99,9 @@ class ParameterInterval:
     #: in every model by the kind: sensor bias and drift, initial state)
     role: str
     why: str = ""
+    #: parameters correlated beyond :data:`MAX_CORRELATION` with this one whose correlation
+    #: leaves this interval narrow (:data:`NARROW_WIDTH`): reported, not a failure
+    correlated_with: tuple[str, ...] = ()
 
     def as_dict(self) -> dict:
         """The ``discrepancy.json`` entry: name, value, unit, ci95, identifiable (and why)."""
@@ -102,6 +115,8 @@ class ParameterInterval:
         }
         if self.why:
             out["why"] = self.why
+        if self.correlated_with:
+            out["correlated_with"] = list(self.correlated_with)
         return out
 
 
@@ -190,7 +205,10 @@ def _why_not(spec: ParamSpec, lo: float, hi: float, tested: bool, partners: list
     elif tested and lo <= spec.off <= hi:
         reasons.append(f"its 95 % interval contains {spec.off:g} (the term absent)")
     if partners:
-        reasons.append(f"correlated beyond {MAX_CORRELATION:g} with {', '.join(partners)}")
+        reasons.append(
+            f"correlated beyond {MAX_CORRELATION:g} with {', '.join(partners)} and its "
+            f"interval wider than {NARROW_WIDTH:.0%} of its value"
+        )
     return "; ".join(reasons)
 
 
@@ -221,10 +239,12 @@ def parameter_intervals(
         partners = [
             specs[j].name for j in range(len(specs)) if j != i and abs(corr[i, j]) > MAX_CORRELATION
         ]
+        narrow = hi - lo <= NARROW_WIDTH * abs(value)
         role = roles[spec.name]
-        why = _why_not(spec, lo, hi, role != NUISANCE, partners)
+        why = _why_not(spec, lo, hi, role != NUISANCE, [] if narrow else partners)
         unit = units.get(spec.name, "")
-        out.append(ParameterInterval(spec.name, value, unit, lo, hi, not why, role, why))
+        joint = tuple(partners) if narrow else ()
+        out.append(ParameterInterval(spec.name, value, unit, lo, hi, not why, role, why, joint))
     return Uncertainty(tuple(out), corr)
 
 
@@ -233,7 +253,9 @@ METHOD = (
     "asymptotic sandwich A^-1 B A^-1 at the optimum: A = J'J of the residual's Jacobian "
     "(central differences), B with the residual's autocovariance under a Bartlett lag window "
     "(3 x the lag where its autocorrelation dies out); 95 % = estimate +- 1.96 sd, clipped to "
-    "the fit's bounds"
+    "the fit's bounds; not identifiable: the interval holds the value where the term is "
+    f"absent, fills the fit's bounds, or is wider than {NARROW_WIDTH:.0%} of the value and "
+    f"correlated beyond {MAX_CORRELATION:g} with another parameter"
 )
 
 
