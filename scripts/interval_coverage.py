@@ -22,16 +22,19 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
 import resource
 import signal
 import sys
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
+import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the score table's cells
 from driven_scores import (
@@ -60,6 +63,21 @@ def ar1(rng: np.random.Generator, n: int, rho: float, rms: float) -> np.ndarray:
     return e
 
 
+class Case(NamedTuple):
+    """One record of the coverage table and how it is analysed."""
+
+    kind: str
+    effect: str
+    seed: int
+    method: str = "output_error"
+    fs_hz: float = 50.0
+    rho: float = 0.8
+    #: driven records: the experiment file's ``substeps`` (0: the workflow's default)
+    substeps: int = 0
+    #: CPU bound of the record's process (0: none)
+    cpu_s: float = 0.0
+
+
 class CpuLimit(Exception):
     """A record's process reached its CPU bound (``--cpu-seconds``)."""
 
@@ -68,58 +86,151 @@ def _raise_cpu_limit(signum, frame) -> None:
     raise CpuLimit
 
 
-def run_bounded(args: tuple[str, int, str, float, float, float]) -> list[dict]:
+def run_bounded(case: Case) -> list[dict]:
     """:func:`run_case` in a process of its own (the pool starts one per record) bounded to
-    ``cpu_s`` CPU seconds (RLIMIT_CPU: SIGXCPU at the bound, a kill a minute later); one
-    row ``named: cpu_limit`` when the bound is reached. Every row has the record's CPU time."""
-    *case, cpu_s = args
-    if cpu_s > 0:
+    ``case.cpu_s`` CPU seconds (RLIMIT_CPU: SIGXCPU at the bound, a kill a minute later);
+    one row ``named: cpu_limit`` when the bound is reached. Every row has the record's CPU
+    time."""
+    if case.cpu_s > 0:
         signal.signal(signal.SIGXCPU, _raise_cpu_limit)
         used = int(time.process_time()) + 1
-        resource.setrlimit(resource.RLIMIT_CPU, (used + int(cpu_s), used + int(cpu_s) + 60))
+        bound = used + int(case.cpu_s)
+        resource.setrlimit(resource.RLIMIT_CPU, (bound, bound + 60))
     start = time.process_time()
     try:
-        rows = run_case(tuple(case))
+        rows = run_case(case)
     except CpuLimit:
-        rows = [{"hidden": case[0], "seed": case[1], "named": "cpu_limit"}]
+        rows = [
+            {
+                "kind": case.kind,
+                "hidden": case.effect,
+                "seed": case.seed,
+                "named": "cpu_limit",
+            }
+        ]
     cpu = round(time.process_time() - start, 1)
     return [{**row, "cpu_s": cpu} for row in rows]
 
 
-def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
-    """One record: generate, diagnose, and one row per checked parameter (none when the
-    hidden effect is not named)."""
-    effect, seed, method, fs_hz, rho = args
-    from panto_doe.discrepancy import load_experiment
-    from panto_doe.discrepancy.intervals import summary_entries
-    from panto_doe.discrepancy.workflow import diagnose
+#: Free-decay cells: the rig library's effects that the rig generator's law has
+#: (:class:`panto_doe.discrepancy.rig_generator.TrueRig`; it has no quadratic damping).
+FREE_DECAY_EFFECTS = (
+    "friction",
+    "viscous_damping",
+    "stiffness",
+    "preload",
+    "end_stop",
+    "progressive_stiffness",
+)
+#: The rig generator's name of each of their parameters.
+RIG_NAMES = {
+    "friction_N": "coulomb_N",
+    "viscous_damping_Ns_per_m": "damping_Ns_per_m",
+    "stiffness_N_per_m": "stiffness_N_per_m",
+    "preload_N": "preload_N",
+    "progressive_stiffness_N_per_m3": "cubic_N_per_m3",
+    "end_stop_distance_m": "stop_at_m",
+    "end_stop_stiffness_N_per_m": "stop_stiffness_N_per_m",
+}
+#: The cells and the first seed of each kind (a cell's seeds: first + 100 × its place + s).
+KINDS = {"driven": (EFFECTS, 7000), "free_decay": (FREE_DECAY_EFFECTS, 8000)}
 
-    rng = np.random.default_rng(seed)
-    change = hidden(effect, rng)
+
+def driven_record(folder: Path, case: Case, rng: np.random.Generator) -> tuple[Path, dict]:
+    """A driven record of the independent generator and its experiment file in ``folder``;
+    the true values by the workflow's names (the hidden change and the mass)."""
+    change = hidden(case.effect, rng)
     sys_ = TrueSystem(**{**BASE, **change})
     truth = {**change, "mass_kg": BASE["mass_kg"]}
     if "end_stop_stiffness_N_per_m" in change:  # the generator's K_B adds to K beyond S; the
         # workflow's law (driven.py, f = … + (K_B − K) ramp(x − S)) names the total K_B
         truth["end_stop_stiffness_N_per_m"] += BASE["stiffness_N_per_m"]
     u = multisine(rng, 0.5, 15.0, FORCE_RMS_N)
-    rec = generate(sys_, u, DURATION_S, fs_hz, rng, FORCE_NOISE, 0.0, BIAS, DRIFT)
-    x = rec.x + ar1(rng, rec.x.size, rho, POSITION_NOISE * np.ptp(rec.x_true))
+    rec = generate(sys_, u, DURATION_S, case.fs_hz, rng, FORCE_NOISE, 0.0, BIAS, DRIFT)
+    x = rec.x + ar1(rng, rec.x.size, case.rho, POSITION_NOISE * np.ptp(rec.x_true))
+    more = {
+        "candidates": [case.effect],
+        **({"substeps": case.substeps} if case.substeps else {}),
+    }
+    return write_experiment(folder, rec.t, rec.u, x, case.method, **more), truth
+
+
+def free_decay_record(folder: Path, case: Case, rng: np.random.Generator) -> tuple[Path, dict]:
+    """A free decay of the independent rig generator with AR(1) noise at the generator's
+    white level, and its experiment file.
+
+    The rig conditions and the hidden value are the rig score table's
+    (:data:`panto_doe.discrepancy.synthetic.RIG`, :func:`~panto_doe.discrepancy.synthetic.
+    draw_truth`): the motion crosses the end stop for every stop distance of its range and
+    stays clear of the top stop for every effect — a bounce on the top stop depends on how
+    a tool models it (the generator's sharp onset against the law's smoothed one), and a
+    preload above 12 N bounces on it in the generator's own default rig (load 25 N,
+    release 25 mm).
+    """
+    from panto_doe.discrepancy.rig_generator import (
+        Sensor,
+        TrueRig,
+        experiment_blocks,
+        record,
+    )
+    from panto_doe.discrepancy.synthetic import RIG, Scenario, draw_truth
+
+    base, truth = draw_truth(Scenario("free_decay", (case.effect,)), rng)
+    given = TrueRig(  # the base model given (no end stop when the end stop is hidden)
+        mass_kg=RIG.mass_kg,
+        load_N=RIG.static_load_N,
+        release_m=RIG.initial_compression_m,
+        stop_stiffness_N_per_m=base.end_stop_stiffness_N_per_m,
+    )
+    rig = dataclasses.replace(given, **{RIG_NAMES[name]: value for name, value in truth.items()})
+    sensor = Sensor()
+    t, y = record(rig, dataclasses.replace(sensor, noise_fraction=0.0), rng)
+    y = y + ar1(rng, y.size, case.rho, sensor.noise_fraction * np.ptp(y))
+    pd.DataFrame({"time_s": t, "displacement_m": y}).to_csv(folder / "decay.csv", index=False)
+    doc = {
+        "kind": "free_decay",
+        "data": "decay.csv",
+        **experiment_blocks(given),
+        "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
+        "candidates": [case.effect],
+    }
+    path = folder / "decay.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return path, truth
+
+
+def run_case(case: Case) -> list[dict]:
+    """One record: generate, diagnose, and one row per checked parameter (none when the
+    hidden effect is not named)."""
+    kind, effect, seed = case.kind, case.effect, case.seed
+    from panto_doe.discrepancy import load_experiment
+    from panto_doe.discrepancy.intervals import summary_entries
+    from panto_doe.discrepancy.workflow import diagnose
+
+    rng = np.random.default_rng(seed)
     with tempfile.TemporaryDirectory() as tmp:
-        path = write_experiment(Path(tmp), rec.t, rec.u, x, method, candidates=[effect])
+        if kind == "driven":
+            path, truth = driven_record(Path(tmp), case, rng)
+        else:
+            path, truth = free_decay_record(Path(tmp), case, rng)
         exp = load_experiment(path)
-        case, outcome = diagnose(exp)
+        diagnosed, outcome = diagnose(exp)
     named = outcome.chosen.name if outcome.verdict == "explained" else ""
+    row = {
+        "kind": kind,
+        "hidden": effect,
+        "seed": seed,
+        "named": named or outcome.verdict,
+    }
     if named != effect:
-        return [{"hidden": effect, "seed": seed, "named": named or outcome.verdict}]
+        return [row]
     chosen = outcome.chosen
     entries = summary_entries(
-        case.problem, chosen.effects, case.refit, chosen.result, exp.refit, {}
+        diagnosed.problem, chosen.effects, diagnosed.refit, chosen.result, exp.refit, {}
     )["parameters"]
     return [
         {
-            "hidden": effect,
-            "seed": seed,
-            "named": named,
+            **row,
             "parameter": e["name"],
             "true": truth[e["name"]],
             "value": e["value"],
@@ -135,22 +246,23 @@ def run_case(args: tuple[str, int, str, float, float]) -> list[dict]:
 
 
 def table(rows: list[dict]) -> str:
-    """Coverage and median relative width per hidden effect and parameter."""
-    df = pd.DataFrame(rows)
+    """Coverage and median relative width per kind, hidden effect and parameter (rows
+    without a kind are driven records)."""
+    df = pd.DataFrame(rows).replace("", np.nan)  # a CSV's empty cells: no value
+    df["kind"] = df["kind"].fillna("driven") if "kind" in df else "driven"
     lines = [
-        "| hidden | named right | parameter | covered | median width / value |",
-        "|---|---|---|---|---|",
+        "| kind | hidden | named right | parameter | covered | median width / value |",
+        "|---|---|---|---|---|---|",
     ]
     checked = df.dropna(subset=["parameter"]) if "parameter" in df else df.iloc[:0]
-    for effect, g in df.groupby("hidden", sort=False):
+    for (kind, effect), g in df.groupby(["kind", "hidden"], sort=False):
         records = g.drop_duplicates("seed")
-        right = int((records["named"] == effect).sum())
-        for name, p in checked[checked["hidden"] == effect].groupby("parameter", sort=False):
-            covered = int(pd.to_numeric(p["covered"]).sum())
+        right = f"{int((records['named'] == effect).sum())}/{len(records)}"
+        mine = checked[(checked["kind"] == kind) & (checked["hidden"] == effect)]
+        for name, p in mine.groupby("parameter", sort=False):
+            covered = f"{int(pd.to_numeric(p['covered']).sum())}/{len(p)}"
             width = float(pd.to_numeric(p["relative_width"]).median())
-            lines.append(
-                f"| {effect} | {right}/{len(records)} | {name} | {covered}/{len(p)} | {width:.1%} |"
-            )
+            lines.append(f"| {kind} | {effect} | {right} | {name} | {covered} | {width:.1%} |")
     covered = pd.to_numeric(checked["covered"])
     lines.append(f"\nall intervals: {int(covered.sum())}/{len(covered)} contain the true value")
     return "\n".join(lines)
@@ -160,13 +272,23 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=6)
     ap.add_argument("--first-seed", type=int, default=0, help="a cell's seeds from this one")
-    ap.add_argument("--method", default="output_error")
+    ap.add_argument("--kind", choices=tuple(KINDS), default="driven")
+    ap.add_argument("--method", default="output_error", help="driven records' method")
     ap.add_argument("--fs", type=float, default=50.0, help="sampling rate [Hz]")
     ap.add_argument("--rho", type=float, default=0.8, help="AR(1) coefficient of the noise")
-    ap.add_argument("--effects", default=",".join(EFFECTS))
+    ap.add_argument("--effects", default=None, help="cells (default: every cell of the kind)")
+    ap.add_argument(
+        "--substeps",
+        type=int,
+        default=0,
+        help="driven: integration steps per sample (0: default)",
+    )
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument(
-        "--cpu-seconds", type=float, default=360.0, help="CPU bound of a record (0: none)"
+        "--cpu-seconds",
+        type=float,
+        default=360.0,
+        help="CPU bound of a record (0: none)",
     )
     ap.add_argument("--csv", type=Path, default=None)
     ap.add_argument("--merge", nargs="*", type=Path, default=None, help="print the table of CSVs")
@@ -174,19 +296,33 @@ def main(argv=None) -> int:
     if args.merge:
         print(table([r for f in args.merge for r in csv.DictReader(f.open())]))
         return 0
-    effects = [e for e in args.effects.split(",") if e]
+    cells, first = KINDS[args.kind]
+    effects = [e for e in (args.effects or ",".join(cells)).split(",") if e]
     cases = [
-        (e, 7000 + 100 * EFFECTS.index(e) + s, args.method, args.fs, args.rho, args.cpu_seconds)
+        Case(
+            args.kind,
+            e,
+            first + 100 * cells.index(e) + s,
+            args.method,
+            args.fs,
+            args.rho,
+            args.substeps,
+            args.cpu_seconds,
+        )
         for s in range(args.first_seed, args.first_seed + args.seeds)
         for e in effects
     ]
     rows: list[dict] = []
     with ProcessPoolExecutor(args.workers, max_tasks_per_child=1) as pool:
-        for out in pool.map(run_bounded, cases):
-            rows += out
-            print(out, flush=True)
+        # as each record ends (a slow one holds up no other), the CSV in the cases' order
+        futures = {pool.submit(run_bounded, case): i for i, case in enumerate(cases)}
+        for done in as_completed(futures):
+            rows += [{**row, "order": futures[done]} for row in done.result()]
+            print(rows[-1], flush=True)
             if args.csv:  # after every record: a run stopped early keeps what it has
-                pd.DataFrame(rows).to_csv(args.csv, index=False)
+                ordered = pd.DataFrame(rows).sort_values("order", kind="stable")
+                ordered.drop(columns="order").to_csv(args.csv, index=False)
+    rows = sorted(rows, key=lambda row: row.pop("order"))
     print(table(rows))
     return 0
 
