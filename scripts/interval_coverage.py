@@ -199,38 +199,54 @@ def free_decay_record(folder: Path, case: Case, rng: np.random.Generator) -> tup
     return path, truth
 
 
+#: A fit started at the true values that ends better than the search's by more than this
+#: many effective χ² units (Δrss / σ̂² over τ_int) marks the search's optimum as a local
+#: one: strong evidence on the BIC scale (Kass & Raftery 1995: ΔBIC > 10).
+LOCAL_OPTIMUM_CHI2 = 10.0
+
+
+def local_optimum(problem, specs, result, truth: dict[str, float]) -> bool:
+    """True when a descent from the true values (the other parameters as fitted) ends
+    better than ``result`` by more than :data:`LOCAL_OPTIMUM_CHI2`: the search stopped in a
+    local minimum, and an interval about it (local by construction) cannot hold the truth."""
+    from panto_doe.discrepancy.fitting import fit
+
+    start = {**result.values, **{k: v for k, v in truth.items() if k in result.values}}
+    better = fit(problem, specs, [start])
+    chi2 = (result.rss - better.rss) / max(better.rss / better.n, 1e-300)
+    return bool(chi2 * better.n_eff / better.n > LOCAL_OPTIMUM_CHI2)
+
+
 def run_case(case: Case) -> list[dict]:
     """One record: generate, diagnose, and one row per checked parameter (none when the
-    hidden effect is not named)."""
-    kind, effect, seed = case.kind, case.effect, case.seed
+    hidden effect is not named); ``local_optimum`` of the record (:func:`local_optimum`)."""
     from panto_doe.discrepancy import load_experiment
     from panto_doe.discrepancy.intervals import summary_entries
     from panto_doe.discrepancy.workflow import diagnose
 
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(case.seed)
     with tempfile.TemporaryDirectory() as tmp:
-        if kind == "driven":
+        if case.kind == "driven":
             path, truth = driven_record(Path(tmp), case, rng)
         else:
             path, truth = free_decay_record(Path(tmp), case, rng)
         exp = load_experiment(path)
         diagnosed, outcome = diagnose(exp)
     named = outcome.chosen.name if outcome.verdict == "explained" else ""
-    row = {
-        "kind": kind,
-        "hidden": effect,
-        "seed": seed,
-        "named": named or outcome.verdict,
-    }
-    if named != effect:
-        return [row]
+    row = {"kind": case.kind, "hidden": case.effect, "seed": case.seed}
+    if named != case.effect:
+        return [{**row, "named": named or outcome.verdict}]
     chosen = outcome.chosen
     entries = summary_entries(
         diagnosed.problem, chosen.effects, diagnosed.refit, chosen.result, exp.refit, {}
     )["parameters"]
+    own = [p for e in chosen.effects for p in e.params]
+    specs = [*own, *(s for s in diagnosed.refit if s.name not in {p.name for p in own})]
+    local = local_optimum(diagnosed.problem, specs, chosen.result, truth)
     return [
         {
             **row,
+            "named": named,
             "parameter": e["name"],
             "true": truth[e["name"]],
             "value": e["value"],
@@ -239,6 +255,7 @@ def run_case(case: Case) -> list[dict]:
             "covered": int(e["ci95"][0] <= truth[e["name"]] <= e["ci95"][1]),
             "relative_width": (e["ci95"][1] - e["ci95"][0]) / abs(truth[e["name"]]),
             "identifiable": int(e["identifiable"]),
+            "local_optimum": int(local),
         }
         for e in entries
         if e["name"] in truth
@@ -247,12 +264,14 @@ def run_case(case: Case) -> list[dict]:
 
 def table(rows: list[dict]) -> str:
     """Coverage and median relative width per kind, hidden effect and parameter (rows
-    without a kind are driven records)."""
+    without a kind are driven records), and beside them the coverage where the search
+    reached its optimum (not a :func:`local_optimum`; "–" for a table without the check)."""
     df = pd.DataFrame(rows).replace("", np.nan)  # a CSV's empty cells: no value
     df["kind"] = df["kind"].fillna("driven") if "kind" in df else "driven"
     lines = [
-        "| kind | hidden | named right | parameter | covered | median width / value |",
-        "|---|---|---|---|---|---|",
+        "| kind | hidden | named right | parameter | covered | median width / value "
+        "| covered, search at its optimum |",
+        "|---|---|---|---|---|---|---|",
     ]
     checked = df.dropna(subset=["parameter"]) if "parameter" in df else df.iloc[:0]
     for (kind, effect), g in df.groupby(["kind", "hidden"], sort=False):
@@ -260,12 +279,25 @@ def table(rows: list[dict]) -> str:
         right = f"{int((records['named'] == effect).sum())}/{len(records)}"
         mine = checked[(checked["kind"] == kind) & (checked["hidden"] == effect)]
         for name, p in mine.groupby("parameter", sort=False):
-            covered = f"{int(pd.to_numeric(p['covered']).sum())}/{len(p)}"
             width = float(pd.to_numeric(p["relative_width"]).median())
-            lines.append(f"| {kind} | {effect} | {right} | {name} | {covered} | {width:.1%} |")
-    covered = pd.to_numeric(checked["covered"])
-    lines.append(f"\nall intervals: {int(covered.sum())}/{len(covered)} contain the true value")
+            lines.append(
+                f"| {kind} | {effect} | {right} | {name} | {_share(p)} | {width:.1%} "
+                f"| {_share(p, at_optimum=True)} |"
+            )
+    lines.append(f"\nall intervals: {_share(checked)} contain the true value")
+    if "local_optimum" in checked:
+        lines.append(f"where the search reached its optimum: {_share(checked, True)}")
     return "\n".join(lines)
+
+
+def _share(rows: pd.DataFrame, at_optimum: bool = False) -> str:
+    """'covered/checked' of ``rows`` (those at the search's optimum only, "–" without the
+    check on any of them)."""
+    if at_optimum:
+        if "local_optimum" not in rows or rows["local_optimum"].isna().any():
+            return "–"
+        rows = rows[pd.to_numeric(rows["local_optimum"]) == 0]
+    return f"{int(pd.to_numeric(rows['covered']).sum())}/{len(rows)}"
 
 
 def main(argv=None) -> int:

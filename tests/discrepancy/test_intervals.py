@@ -28,7 +28,7 @@ from panto_doe.discrepancy.intervals import (
     parameter_intervals,
     summary_entries,
 )
-from panto_doe.discrepancy.outputs import verdict_sentence
+from panto_doe.discrepancy.outputs import _identified_cell, verdict_sentence
 from panto_doe.discrepancy.workflow import run_discrepancy
 
 N, DT, RHO = 2000, 0.01, 0.9
@@ -155,6 +155,8 @@ def test_a_correlated_pair_with_narrow_intervals_is_identified_jointly():
         if share < 1.0:
             assert [p.correlated_with for p in unc.parameters] == [("b",), ("a",)]
             assert unc.parameters[0].as_dict()["correlated_with"] == ["b"]
+            cell = _identified_cell(unc.parameters[0].as_dict())  # the report's column
+            assert cell.startswith("yes (correlated beyond 0.95 with b")
     assert flags[1.0 / 300.0] == [(True, True)] * 2
     assert flags[1.0] == [(False, False)] * 2
 

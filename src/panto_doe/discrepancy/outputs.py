@@ -14,6 +14,7 @@ from matplotlib.figure import Figure
 
 from panto_doe.discrepancy import measurement
 from panto_doe.discrepancy.effects import MEASUREMENT
+from panto_doe.discrepancy.intervals import MAX_CORRELATION
 from panto_doe.io import atomic_write_bytes, atomic_write_text
 from panto_doe.units import simplified, split_unit
 
@@ -310,6 +311,17 @@ def _separations(candidates: list[dict], margin: float) -> list[str]:
     return out
 
 
+def _identified_cell(entry: dict) -> str:
+    """'yes', 'yes (correlated beyond 0.95 with K; narrow)' or 'no: why'."""
+    if not entry["identifiable"]:
+        return "no: " + html.escape(entry["why"])
+    partners = entry.get("correlated_with")
+    if not partners:
+        return "yes"
+    names = html.escape(", ".join(partners))
+    return f"yes (correlated beyond {MAX_CORRELATION:g} with {names}; narrow)"
+
+
 def parameter_tables(summary: dict) -> str:
     """HTML: the chosen explanation's fitted parameters with their 95 % intervals and
     identifiability, and their correlation matrix ('' when none were computed)."""
@@ -322,7 +334,7 @@ def parameter_tables(summary: dict) -> str:
         f"<td class=n>{_sig(e['value'])}</td><td class=n>{_sig(e['ci95'][0])}</td>"
         f"<td class=n>{_sig(e['ci95'][1])}</td>"
         f"<td>{html.escape(quantity(e['name'], units.get(e['name'], e['unit']))[1])}</td>"
-        f"<td>{'yes' if e['identifiable'] else 'no: ' + html.escape(e['why'])}</td></tr>"
+        f"<td>{_identified_cell(e)}</td></tr>"
         for e in entries
     )
     corr = summary["parameter_correlation"]
