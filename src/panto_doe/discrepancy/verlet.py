@@ -9,9 +9,8 @@ dissipative part F_d in one of two forms, each with its velocity half-step:
   (a monotone scalar equation, solved by safeguarded Newton; second order, stable for the
   stiff regularised friction);
 - analytic (the driven kind's output error, :mod:`panto_doe.discrepancy.driven`):
-  C ẋ + c2 ẋ|ẋ| + F tanh(ẋ/v_reg) (:func:`analytic_dissipative`); C ẋ alone by the
-  trapezoidal rule (second order), with friction or c2 both half-steps linearly implicit
-  (one Newton step, first order).
+  C ẋ + c2 ẋ|ẋ| + F tanh(ẋ/v_reg) (:func:`analytic_dissipative`) by the trapezoidal rule,
+  its implicit half linearly implicit (one Newton step; second order).
 
 :func:`stormer_verlet` is the one loop both use; which form applies is the law's:
 a non-empty velocity table is the tabulated form, an empty one the analytic.
@@ -94,16 +93,17 @@ def newton_half_step(v_old, rhs, half_h, mass, v0, u0, du, dtab):
 
 @numba.njit(cache=True)
 def linear_half_step(v, rhs, half_h, mass, damping, quadratic, friction, v_reg, first):
-    """Velocity half-step of the analytic law. C ẋ alone: explicit in the first half,
-    implicit in the second — the trapezoidal rule on C ẋ, second order (tests/discrepancy/
-    test_driven.py). With friction or c2: linearly implicit (one Newton step of
-    m (v − v_old) + h/2 F_d(v) = h/2 rhs from v_old), stable for the stiff regularised
-    friction without iterations; first order."""
-    if friction == 0.0 and quadratic == 0.0:
-        if first:
-            return v + half_h * (rhs - damping * v) / mass
-        return (mass * v + half_h * rhs) / (mass + half_h * damping)
+    """Velocity half-step of the analytic law, explicit in the dissipative force in the
+    first half and linearly implicit in the second (one Newton step of
+    m (v − v_old) + h/2 F_d(v) = h/2 rhs from v_old): the trapezoidal rule on F_d, second
+    order for every law (one Newton step leaves an O(h³) local error) and A-stable, so the
+    stiff regularised friction needs no iterations. For C ẋ alone the second half is
+    exactly implicit. Implicit in both halves (backward Euler twice) is first order: at
+    ω h = 0.05 it biases the refitted mass of the 50 Hz records of
+    scripts/interval_coverage.py by −0.5 % beside quadratic damping, 8 × its 95 % interval."""
     fd, dfd = analytic_dissipative(v, damping, quadratic, friction, v_reg)
+    if first:
+        return v + half_h * (rhs - fd) / mass
     return v + half_h * (rhs - fd) / (mass + half_h * dfd)
 
 

@@ -65,9 +65,9 @@ and leaves several times the position noise at the true parameters,
 acquisition, no ringing next to steps). The band-limited one assumes the record's force
 was band-limited below the Nyquist frequency (an anti-aliased acquisition); a drive switched
 by a digital controller and recorded without anti-aliasing is not, and wants ``linear``.
-Störmer–Verlet, the damping C ẋ by the trapezoidal rule (second order); with friction
-or quadratic damping both velocity half-steps linearly implicit in the dissipative force
-(first order), ``substeps`` steps per sample
+Störmer–Verlet, the dissipative force (damping, friction, quadratic damping) by the
+trapezoidal rule, its implicit half linearly implicit (second order), ``substeps`` steps
+per sample
 (default: ω h ≤ :data:`.problem.OMEGA_STEP`, ω the fastest natural frequency of the base law). A
 force-sensor bias and drift, bounded as declared, are input parameters of every model.
 Needs a restoring force (or the position wanders with any force error).
