@@ -1,6 +1,6 @@
 """Hidden-effect score table of the ``driven`` kind on records of an independent generator.
 
-Records come from :mod:`panto_doe.discrepancy.driven_generator` (scipy DOP853, exact
+Records come from :mod:`generators.driven_generator` (scipy DOP853, exact
 Coulomb sticking, sharp end-stop kink — no code shared with the workflow's model). Each
 case hides one library effect (or none: the controls) in a mass–spring–damper driven by a
 random-phase multisine force, writes the record and an experiment file, and runs the
@@ -12,7 +12,7 @@ workflow's decision part (``diagnose``).
         --out data/experiments/discrepancy_scores/driven_output_error_50Hz.csv
 
 ``--fs`` is the sampling rate of the records: the default 500 Hz gives ≈ 62 samples per
-period at the motion's 99 % bandwidth (driven.samples_per_period, measured on seeds 5000
+period at the motion's 99 % bandwidth (driven.spectra.samples_per_period, measured on seeds 5000
 and 6000), 50 Hz ≈ 6, as coarse as the Silverbox record (README). The generator
 integrates each record on its own, so only the sampling changes (and with it the number of
 samples: 20 s at 50 Hz is 1000).
@@ -35,8 +35,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import yaml
-
-from panto_doe.discrepancy.driven_generator import TrueSystem, generate, multisine
+from generators.driven_generator import TrueSystem, generate, multisine
 
 #: base model declared to the workflow (and the generator's system before the hidden change)
 BASE = {
@@ -111,7 +110,7 @@ def run_case(args: tuple[str, int, str, float]) -> dict:
     """Generate one record, diagnose it and judge the outcome against the hidden truth."""
     effect, seed, method, fs_hz = args
     from panto_doe.discrepancy import load_experiment
-    from panto_doe.discrepancy.driven import samples_per_period
+    from panto_doe.discrepancy.driven.spectra import samples_per_period
     from panto_doe.discrepancy.workflow import diagnose
 
     rng = np.random.default_rng(seed)

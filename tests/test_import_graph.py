@@ -18,13 +18,14 @@ SHARED = "shared"
 #: The arrows allowed: package → packages it may import (besides itself and the shared
 #: modules). The model and the generic DOE package stand alone; the study drives both and
 #: hands its results to the report; the discrepancy workflow uses the model (and the DOE
-#: package); the report renders what it is handed (DOE plots); the CLI calls them all.
+#: package) and hands its page to the report's skeleton; the report renders what it is
+#: handed (DOE plots); the CLI calls them all.
 ALLOWED = {
     SHARED: set(),
     "doe": set(),
     "model": set(),
     "study": {"doe", "model", "report"},
-    "discrepancy": {"doe", "model"},
+    "discrepancy": {"doe", "model", "report"},
     "report": {"doe"},
     "cli": {"doe", "model", "study", "report", "discrepancy"},
 }
@@ -33,18 +34,6 @@ ALLOWED = {
 DEFER_MARK = "deferred"
 #: Function-level imports left without a reason: none (the list may only shrink).
 PENDING_DEFERRED: set[tuple[str, str]] = set()
-#: File-level cycles left: the discrepancy experiment loader, its candidate check and the
-#: driven kind import one another (the driven split into a package by concern and the
-#: experiment-kind registry remove it; then this set is empty and stays so).
-KNOWN_CYCLES: set[frozenset[str]] = {
-    frozenset(
-        {
-            "panto_doe.discrepancy.candidates",
-            "panto_doe.discrepancy.driven",
-            "panto_doe.discrepancy.experiment",
-        }
-    )
-}
 
 
 def _package(path: Path) -> str:
@@ -210,9 +199,7 @@ def test_the_cycle_finder_finds_a_cycle() -> None:
 
 
 def test_no_file_imports_another_in_a_cycle() -> None:
-    cycles = set(_strongly_connected(_file_graph()))
-    assert sorted(map(sorted, cycles - KNOWN_CYCLES)) == []
-    assert sorted(map(sorted, KNOWN_CYCLES - cycles)) == []  # resolved: remove it from the set
+    assert sorted(map(sorted, _strongly_connected(_file_graph()))) == []
 
 
 def test_the_component_finder_finds_a_file_cycle() -> None:

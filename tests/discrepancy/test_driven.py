@@ -10,21 +10,18 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-
-from panto_doe.cli import EXIT_BAD_INPUT, main
-from panto_doe.discrepancy import load_experiment
-from panto_doe.discrepancy.driven import (
-    InverseDynamics,
-    gaussian,
-    input_interpolation,
-    simulate,
-)
-from panto_doe.discrepancy.driven_generator import (
+from generators.driven_generator import (
     TrueSystem,
     generate,
     multisine,
     simulate_exact,
 )
+
+from panto_doe.cli import EXIT_BAD_INPUT, main
+from panto_doe.discrepancy import load_experiment
+from panto_doe.discrepancy.driven.filtering import InverseDynamics, gaussian
+from panto_doe.discrepancy.driven.law import position_response
+from panto_doe.discrepancy.driven.problem import input_interpolation
 from panto_doe.discrepancy.workflow import diagnose, run_discrepancy
 from panto_doe.errors import InputError
 
@@ -131,30 +128,34 @@ class _Sampled:
         return np.interp(tt, self.t, self.u)
 
 
-def test_output_error_integrator_converges_to_the_exact_response() -> None:
+@pytest.mark.parametrize(
+    "term",
+    [
+        {"progressive_stiffness_N_per_m3": 1e5},
+        # 15 N at 1.5 m/s beside C ẋ's 30 N (scripts/driven_scores.py's range); the
+        # dissipative half-steps both implicit made this first order
+        {"quadratic_damping_Ns2_per_m2": 7.0},
+    ],
+    ids=["cubic_spring", "quadratic_damping"],
+)
+def test_output_error_integrator_converges_to_the_exact_response(term: dict) -> None:
     """Sub-stepped Verlet against DOP853 driven by the same piecewise-linear force: second
-    order in the sub-step, < 1e-4 of the travel at 8 sub-steps (ω dt = 0.063 here)."""
-    truth = {**SPRING, "progressive_stiffness_N_per_m3": 1e5}
+    order in the sub-step (error ratio > 3 per halving, 4 in theory, 2 for a first-order
+    scheme), < 1e-4 of the travel at 8 sub-steps (ω dt = 0.063 here)."""
+    truth = {**SPRING, **term}
     rec = _record(truth, 2, duration=4.0, force=0, position=0, bias=0, drift=0)
     rng = np.random.default_rng(0)
     exact = generate(TrueSystem(**truth), _Sampled(rec.t, rec.u, 100.0), 4.0, 500.0, rng, 0, 0)
     errs = []
     for n_sub in (2, 4, 8):
-        x = simulate(
-            {
-                **SPRING,
-                **ZERO,
-                "progressive_stiffness_N_per_m3": 1e5,
-                "force_bias_N": 0.0,
-                "force_drift_N": 0.0,
-            },
+        x = position_response(
+            {**SPRING, **ZERO, **term, "force_bias_N": 0.0, "force_drift_N": 0.0},
             rec.u,
             0.002,
             exact.x_true[0],
             0.0,
             n_sub,
             (rec.x.min(), rec.x.max()),
-            3.0,
             1e-6,
             1e-4,
         )
@@ -316,14 +317,15 @@ def test_free_decay_in_mm_under_an_m_column_is_bad_input(tmp_path: Path, capsys)
 
 
 def test_compiled_dissipative_part_is_the_project_law() -> None:
-    from panto_doe.discrepancy.driven import _dissipative, smooth_force
+    from panto_doe.discrepancy.driven.law import smooth_force
+    from panto_doe.discrepancy.verlet import analytic_dissipative
 
     values = {**SPRING, **ZERO, "quadratic_damping_Ns2_per_m2": 7.0, "friction_N": 0.0}
     v = np.linspace(-2.0, 2.0, 41)
     law = smooth_force(values, np.zeros_like(v), v, 1e-4) - smooth_force(
         values, np.zeros_like(v), np.zeros_like(v), 1e-4
     )
-    mine = np.array([_dissipative(x, 20.0, 7.0, 0.0, 1e-3)[0] for x in v])
+    mine = np.array([analytic_dissipative(x, 20.0, 7.0, 0.0, 1e-3)[0] for x in v])
     np.testing.assert_allclose(mine, law, rtol=1e-12, atol=1e-12)
 
 
@@ -335,7 +337,7 @@ def test_output_error_friction_follows_exact_sticking() -> None:
     rng = np.random.default_rng(0)
     exact = generate(TrueSystem(**truth), _Sampled(rec.t, rec.u, 100.0), 3.0, 500.0, rng, 0, 0)
     v_range = np.ptp(np.gradient(exact.x_true, 0.002))
-    x = simulate(
+    x = position_response(
         {**SPRING, **ZERO, "friction_N": 3.0, "force_bias_N": 0.0, "force_drift_N": 0.0},
         rec.u,
         0.002,
@@ -343,7 +345,6 @@ def test_output_error_friction_follows_exact_sticking() -> None:
         0.0,
         8,
         (rec.x.min(), rec.x.max()),
-        v_range,
         1e-3 * v_range,
         1e-4,
     )

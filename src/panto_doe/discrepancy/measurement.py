@@ -22,7 +22,7 @@ carries a mass the model's acceleration shows (line tests):
   force of a line test. The contact force of a line test is measured by load cells under
   each collector strip plus accelerometers on it (EN 50317 practice): the strip's mass m_s
   above the cells needs force to accelerate, so by Newton's law for that mass the cells read
-  ``F_cells = F_contact + m_s a`` (a the strip's vertical acceleration, z up — the issue's
+  ``F_cells = F_contact + m_s a`` (a the strip's vertical acceleration, z up — the same as
   ``F_contact − m a`` with a taken downward), and the record is corrected by subtracting
   ``m_corr a``. A record left uncorrected, or corrected with a wrong mass, therefore differs
   from the contact force by ``m a``, m = m_s − m_corr: positive when under-corrected (m_s
@@ -151,7 +151,7 @@ def measurement_effects(
     )
 
 
-def corner_Hz(time_constant_s: float) -> float:
+def corner_hz(time_constant_s: float) -> float:
     """Corner frequency 1/(2π τ) of a low-pass of time constant τ [Hz] (inf for τ = 0)."""
     return float(np.inf) if time_constant_s <= 0 else 1.0 / (2.0 * np.pi * time_constant_s)
 
