@@ -59,8 +59,9 @@ from panto_doe.units import unit_of
 #: Two-sided 95 % quantile of the normal distribution, scipy.stats.norm.ppf(0.975)
 #: (asymptotic interval; written out: scipy.stats costs half a second to import).
 Z95 = 1.959963984540054
-#: A pair correlated beyond this cannot be told apart from the record (it fixes only a
-#: combination of the two).
+#: A pair correlated beyond this is fixed by the record mostly as a combination of the two:
+#: a parameter of such a pair is not identifiable unless its own interval is narrow
+#: (:data:`NARROW_WIDTH`).
 MAX_CORRELATION = 0.95
 #: An interval (hi − lo) at most this share of |value| fixes the value on its own, however
 #: the parameter correlates with others: the non-vacuous width of the coverage target (the
