@@ -112,16 +112,9 @@ def run_bounded(case: Case) -> list[dict]:
     return [{**row, "cpu_s": cpu} for row in rows]
 
 
-#: Free-decay cells: the rig library's effects that the rig generator's law has
-#: (:class:`panto_doe.discrepancy.rig_generator.TrueRig`; it has no quadratic damping).
-FREE_DECAY_EFFECTS = (
-    "friction",
-    "viscous_damping",
-    "stiffness",
-    "preload",
-    "end_stop",
-    "progressive_stiffness",
-)
+#: Free-decay cells: the driven cells whose effect the rig generator's law has
+#: (:class:`panto_doe.discrepancy.rig_generator.TrueRig` has no quadratic damping).
+FREE_DECAY_EFFECTS = tuple(e for e in EFFECTS if e != "quadratic_damping")
 #: The rig generator's name of each of their parameters.
 RIG_NAMES = {
     "friction_N": "coulomb_N",
