@@ -49,6 +49,10 @@ def check_silverbox(summary: dict[str, Any]) -> None:
     # abs 0.0005 V/V³: half a unit of the printed 3.911–3.916 (four figures)
     assert k3["ci95"] == pytest.approx(K3_CI95, abs=0.0005) and k3["identifiable"]
     assert not entries["preload_N"]["identifiable"]  # README: beside the input offset
+    # docs/discrepancy.md: m and K correlated beyond 0.95, each interval narrow: identified
+    for name, partner in (("mass_kg", "stiffness_N_per_m"), ("stiffness_N_per_m", "mass_kg")):
+        assert entries[name]["identifiable"], entries[name]
+        assert partner in entries[name]["correlated_with"], entries[name]
 
 
 # the whole diagnosis on 86 750 samples, output_error with 11 sub-steps: 10–15 min
