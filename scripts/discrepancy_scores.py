@@ -45,11 +45,12 @@ import yaml
 from panto_doe.discrepancy.effect_types import Effect
 from panto_doe.discrepancy.effects import effects_for
 from panto_doe.discrepancy.experiment import load_experiment
-from panto_doe.discrepancy.line_problem import outcome_structure
+from panto_doe.discrepancy.line_problem import line_library, outcome_structure
 from panto_doe.discrepancy.search import noise_resolution, raw_nrmse, systematic
 from panto_doe.discrepancy.synthetic import (
     BASE,
     FE_LINE,
+    FE_LINE_REDUCED,
     LINE_SENSOR_EFFECTS,
     LUMPED_LINE,
     OUT_OF_LIBRARY,
@@ -59,6 +60,7 @@ from panto_doe.discrepancy.synthetic import (
 )
 from panto_doe.discrepancy.workflow import diagnose
 from panto_doe.io import atomic_write_text
+from panto_doe.model import load_parameter_set
 
 PAIRS = {
     "free_decay": [
@@ -91,13 +93,32 @@ NOT_IDENTIFIABLE = {"force_displacement": ("viscous_damping", "quadratic_damping
 KEY = ("kind", "group", "label", "seed")
 #: Hidden pantograph effects of the FE-line negative controls (line-library names; none).
 FE_HIDDEN = ((), ("head_friction",), ("stiffness",))
+#: Effects hidden one at a time in records of the full FE line analysed on the reduced one
+#: (group ``fe_single``; synthetic.FE_LINE_REDUCED): the pantograph's, the FE line's own
+#: catenary effects and two of the load cells' chain.
+FE_SINGLES = (
+    "aero_uplift",
+    "head_friction",
+    "viscous_damping",
+    "catenary_mass_damping",
+    "contact_wire_mass",
+    "contact_wire_tension",
+    "sensor_inertia",
+    "sensor_lowpass",
+)
+#: The line each group's records are generated on and analysed with.
+LINE_OF_GROUP = {"fe_control": FE_LINE, "fe_single": FE_LINE_REDUCED, "fe_nothing": FE_LINE_REDUCED}
 
 
-def line_scenarios(n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenario]]:
-    """Line tests: every line-library effect and line sensor effect × seeds, white-noise
-    controls and pairs (every seed shifted by ``offset``)."""
+def line_scenarios(
+    n_seeds: int, offset: int = 0, n_controls: int | None = None
+) -> list[tuple[str, str, Scenario]]:
+    """Line tests: every lumped-line effect and line sensor effect × seeds, white-noise
+    controls and pairs, the FE-line groups (every seed shifted by ``offset``; ``n_controls``
+    records with nothing hidden on the reduced FE line, default ``n_seeds``)."""
     out = []
-    names = [*(eff.name for eff in effects_for("line_test")), *LINE_SENSOR_EFFECTS]
+    lumped = line_library(load_parameter_set(LUMPED_LINE.parameter_set).to_dict())
+    names = [*(eff.name for eff in lumped), *LINE_SENSOR_EFFECTS]
     for i, name in enumerate(names):
         for s in range(n_seeds):
             out.append(
@@ -112,6 +133,13 @@ def line_scenarios(n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenar
         for s in range(n_seeds):
             sc = Scenario("line_test", hidden, seed=offset + 4000 + 100 * i + s, fe_line=True)
             out.append(("fe_control", f"fe_{'+'.join(hidden) or 'none'}", sc))
+    for i, name in enumerate(FE_SINGLES):
+        for s in range(n_seeds):
+            sc = Scenario("line_test", (name,), seed=offset + 5000 + 100 * i + s, fe_line=True)
+            out.append(("fe_single", name, sc))
+    for s in range(n_seeds if n_controls is None else n_controls):
+        sc = Scenario("line_test", seed=offset + 5900 + s, fe_line=True)
+        out.append(("fe_nothing", "white", sc))
     return out
 
 
@@ -123,11 +151,13 @@ def rig_can_hide(eff: Effect) -> bool:
     return all(p.name in fields for p in eff.params)
 
 
-def scenarios(kind: str, n_seeds: int, offset: int = 0) -> list[tuple[str, str, Scenario]]:
+def scenarios(
+    kind: str, n_seeds: int, offset: int = 0, n_controls: int | None = None
+) -> list[tuple[str, str, Scenario]]:
     """(group, label, scenario) for one kind; seeds are fixed so the table is reproducible,
     shifted by ``offset`` (``--seed-offset``: records never seen before)."""
     if kind == "line_test":
-        return line_scenarios(n_seeds, offset)
+        return line_scenarios(n_seeds, offset, n_controls)
     out = []
     base_seed = offset + (1000 if kind == "free_decay" else 2000)
     for i, eff in enumerate(effects_for(kind)):
@@ -186,7 +216,7 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
     stem = f"{scenario.kind}_{group}_{label}_{scenario.seed}".replace("+", "_")
     c0 = time.process_time()
     if scenario.kind == "line_test":
-        line = FE_LINE if scenario.fe_line else LUMPED_LINE
+        line = LINE_OF_GROUP.get(group, LUMPED_LINE)
         path = write_line_experiment(
             scenario.effects, scenario.seed, folder, folder, stem, line=line, cache=folder / "runs"
         )
@@ -207,12 +237,12 @@ def score_case(group: str, label: str, scenario: Scenario, folder: Path) -> dict
     )
     if group == "single" and label in NOT_IDENTIFIABLE.get(scenario.kind, ()):
         ok = outcome.verdict == "nothing_missing"
-    elif group == "single":
+    elif group in ("single", "fe_single"):
         resolved = systematic(case.problem, after) <= noise_resolution(case.problem.y.size) * float(
             np.sqrt(np.mean(case.problem.sigma**2))
         )
         ok = named == label and (shrink >= 0.8 or resolved)
-    elif group == "control":
+    elif group in ("control", "fe_nothing"):
         ok = outcome.verdict == "nothing_missing"
     elif group == "fe_control":
         ok = outcome.verdict == "unexplained" and structure.structured
@@ -270,6 +300,9 @@ def summarise(rows: pd.DataFrame) -> pd.DataFrame:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument(
+        "--controls", type=int, default=None, help="fe_nothing records (default: --seeds)"
+    )
     parser.add_argument("--kinds", nargs="+", default=["free_decay", "force_displacement"])
     parser.add_argument("--csv", type=Path, default=None)
     parser.add_argument("--jobs", type=int, default=1, help="worker processes")
@@ -317,7 +350,7 @@ def main(argv: list[str] | None = None) -> None:
         cases = [
             c
             for kind in args.kinds
-            for c in scenarios(kind, args.seeds, args.seed_offset)
+            for c in scenarios(kind, args.seeds, args.seed_offset, args.controls)
             if c[0] in args.groups and (args.labels is None or c[1] in args.labels)
         ]
         # seed-major order, so a run stopped early has covered every label evenly
@@ -351,7 +384,15 @@ def print_table(table: pd.DataFrame) -> None:
     """Print the per-label summary and the success share per kind and group."""
     pd.set_option("display.width", 200)
     pd.set_option("display.max_colwidth", 60)
-    groups = ["single", "control", "pair", "out_of_library", "fe_control"]
+    groups = [
+        "single",
+        "control",
+        "pair",
+        "out_of_library",
+        "fe_control",
+        "fe_single",
+        "fe_nothing",
+    ]
     kinds = list(dict.fromkeys(table["kind"]))  # as they come; merged files keep their order
     table = table.sort_values(
         ["kind", "group"],

@@ -11,7 +11,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from panto_doe.discrepancy.synthetic import Scenario, write_experiment, write_line_experiment
+from panto_doe.discrepancy.synthetic import (
+    FE_LINE_REDUCED,
+    LUMPED_LINE,
+    Scenario,
+    write_experiment,
+    write_line_experiment,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 MEASUREMENTS = ROOT / "data" / "measurements"
@@ -25,14 +31,19 @@ RIG_EXAMPLES = {
         "force_displacement", ("friction", "stiffness"), seed=5004
     ),
 }
-LINE_EXAMPLES = {"line_test_aero_uplift": (("aero_uplift",), 5005)}
+#: stem -> (hidden effects, seed, the line generated on and analysed with)
+LINE_EXAMPLES = {
+    "line_test_aero_uplift": (("aero_uplift",), 5005, LUMPED_LINE),
+    # the full FE line analysed on the reduced one (docs/fe_modal.md, line tests)
+    "line_test_fe_head_friction": (("head_friction",), 5006, FE_LINE_REDUCED),
+}
 
 
 def main() -> None:
     for stem, scenario in RIG_EXAMPLES.items():
         print(write_experiment(scenario, MEASUREMENTS, EXPERIMENTS, stem))
-    for stem, (effects, seed) in LINE_EXAMPLES.items():
-        print(write_line_experiment(effects, seed, MEASUREMENTS, EXPERIMENTS, stem))
+    for stem, (effects, seed, line) in LINE_EXAMPLES.items():
+        print(write_line_experiment(effects, seed, MEASUREMENTS, EXPERIMENTS, stem, line=line))
 
 
 if __name__ == "__main__":

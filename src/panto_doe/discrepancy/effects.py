@@ -135,7 +135,14 @@ _RIG_EFFECTS: tuple[Effect, ...] = (
 )
 
 #: line-test effects that change a value the base model has (the others are options)
-_LINE_DRIFT = ("viscous_damping", "stiffness")
+_LINE_DRIFT = (
+    "viscous_damping",
+    "stiffness",
+    "catenary_mass_damping",
+    "contact_wire_mass",
+    "contact_wire_tension",
+)
+_EN50318 = "the EN 50318:2002 reference line (en50318_2002_reference)"
 #: line-test name -> (dotted parameter path, fit bounds, scale, physical range, source)
 _LINE_SPECS: dict[str, tuple[str, float, float, float, tuple[float, float], str]] = {
     "aero_uplift": (
@@ -186,6 +193,32 @@ _LINE_SPECS: dict[str, tuple[str, float, float, float, tuple[float, float], str]
         1000.0,
         (950.0, 1250.0),
         _T2,
+    ),
+    # the finite-element line's (catenary model fe / fe_modal): a line test offers the
+    # effects whose parameters its base model has (line_problem.line_case)
+    "catenary_mass_damping": (
+        "catenary.rayleigh_mass_coefficient_per_s",
+        0.0,
+        2.0,
+        0.06,
+        (0.12, 0.48),
+        f"assumed: 2–8 × the Rayleigh mass coefficient of {_EN50318}, as catenary_damping",
+    ),
+    "contact_wire_mass": (
+        "catenary.contact_wire_mass_kg_per_m",
+        0.5,
+        3.0,
+        0.1,
+        (0.81, 1.89),
+        f"assumed: 0.6–1.4 × the 1.35 kg/m of {_EN50318} (wire sections, wear, clamps, ice)",
+    ),
+    "contact_wire_tension": (
+        "catenary.contact_wire_tension_N",
+        5000.0,
+        40000.0,
+        1000.0,
+        (12000.0, 28000.0),
+        f"assumed: 0.6–1.4 × the 20 kN of {_EN50318} (tensioning devices, temperature)",
     ),
 }
 

@@ -33,7 +33,7 @@ from functools import lru_cache
 import numpy as np
 
 from panto_doe.discrepancy.case import Case, refit_specs
-from panto_doe.discrepancy.effects import effects_for
+from panto_doe.discrepancy.effects import Effect, effects_for
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fitting import Problem
 from panto_doe.discrepancy.search import SearchOutcome, noise_resolution, systematic
@@ -177,6 +177,19 @@ def line_problem(exp: Experiment) -> Problem:
     )
 
 
+def line_library(base: dict[str, object]) -> tuple[Effect, ...]:
+    """The line-test effects a base model can take: those whose parameters it has (the
+    lumped line's catenary effects on a lumped line, the FE line's on an FE line)."""
+    return tuple(e for e in effects_for("line_test") if all(p.name in base for p in e.params))
+
+
+def dropper_spacing_m(base: dict[str, object]) -> float:
+    """The line's dropper spacing: the lumped line's field, the FE line's median gap."""
+    if "catenary.dropper_spacing_m" in base:
+        return float(base["catenary.dropper_spacing_m"])
+    return float(np.median(np.diff(np.asarray(base["catenary.dropper_positions_m"], float))))
+
+
 def harmonics(r: np.ndarray, x: np.ndarray, wavelengths_m: np.ndarray) -> np.ndarray:
     """Complex amplitudes a = mean((r − r̄) e^{−2πi x/λ}) of a residual along the line at
     each wavelength λ (a cosine of amplitude A there gives |a| = A/2)."""
@@ -190,7 +203,7 @@ def line_fingerprint(
     """Mean force vs v², σ vs speed and span/dropper-periodic residual amplitudes."""
     base = problem.base
     span = base["catenary.span_length_m"]
-    dropper = base["catenary.dropper_spacing_m"]
+    dropper = dropper_spacing_m(base)
     speeds, means, stds = [], [], []
     out: dict[str, float] = {}
     for i, run in enumerate(exp.runs):
@@ -236,7 +249,7 @@ def aero_uplift_seed(exp: Experiment, problem: Problem) -> float:
 def line_case(exp: Experiment) -> Case:
     """The workflow's Case for a line test."""
     problem = line_problem(exp)
-    library = effects_for("line_test")
+    library = line_library(problem.base)
     fp = line_fingerprint(exp, problem)
     fp["aero_uplift_seed_N_per_kmh2"] = aero_uplift_seed(exp, problem)
 

@@ -24,8 +24,14 @@ import yaml
 from scipy.signal import lfilter
 
 from panto_doe.discrepancy import measurement
-from panto_doe.discrepancy.effects import LINE, Effect, effect, effects_for
-from panto_doe.discrepancy.line_problem import LINE_RECORD_LOWPASS_HZ, STRIP_MASS_PATH, STRIPS
+from panto_doe.discrepancy.effect_types import MEASUREMENT, ParamSpec
+from panto_doe.discrepancy.effects import LINE, Effect, effect
+from panto_doe.discrepancy.line_problem import (
+    LINE_RECORD_LOWPASS_HZ,
+    STRIP_MASS_PATH,
+    STRIPS,
+    line_library,
+)
 from panto_doe.doe.cache import cache_key
 from panto_doe.io import atomic_write_text
 from panto_doe.model import Parameters, RunConditions, load_parameter_set, simulate
@@ -193,12 +199,24 @@ LINE_BASE_SET = "larsson_drugge_table1"
 
 @dataclass(frozen=True)
 class LineSource:
-    """The line a synthetic line test is generated on: ``parameter_set`` (the truth before
-    the hidden effects) over ``n_spans`` spans; the analysis reads the spans of
-    :data:`LINE_CONDITIONS` from the record."""
+    """The line a synthetic line test is generated on and the base model it declares.
+
+    ``parameter_set`` is the truth before the hidden effects, run over ``n_spans`` spans at
+    ``time_step_s`` (None: the step verified for its kind and the unfiltered band); the
+    experiment file declares ``analysed_with`` as its base model over ``analysed_spans``
+    spans (evaluation window those of :data:`LINE_CONDITIONS`).
+    """
 
     parameter_set: str = LINE_BASE_SET
     n_spans: int = LINE_CONDITIONS["n_spans"]
+    analysed_with: str = LINE_BASE_SET
+    analysed_spans: int = LINE_CONDITIONS["n_spans"]
+    time_step_s: float | None = None
+
+    @property
+    def conditions(self) -> dict[str, object]:
+        """The experiment file's ``conditions``."""
+        return {**LINE_CONDITIONS, "n_spans": self.analysed_spans}
 
 
 #: The lumped line itself (analysed by the model that made it).
@@ -208,6 +226,19 @@ LUMPED_LINE = LineSource()
 #: more than the analysed window (60–180 m) is run: that window then lies between interior
 #: supports and ends a span short of the far anchor.
 FE_LINE = LineSource("larsson_drugge_table1_fe", 4)
+#: The full FE line analysed by the reduced one (``larsson_drugge_table1_fe_modal``) over the
+#: same four spans. The records are run at half the full line's verified unfiltered step:
+#: sample by sample, the full line at that step is 0.43–0.52 N RMS off a run at half of it
+#: at 250 km/h (the record's white noise is ≈ 0.45 N), the reduced line at its own step
+#: 0.29 N (docs/fe_modal.md), so at the verified step the truth would be the less accurate
+#: of the two.
+FE_LINE_REDUCED = LineSource(
+    "larsson_drugge_table1_fe",
+    4,
+    analysed_with="larsson_drugge_table1_fe_modal",
+    analysed_spans=4,
+    time_step_s=2.5e-4,
+)
 
 
 #: Time-series columns a synthetic line test keeps from a run (before the sensor noise).
@@ -219,13 +250,34 @@ LINE_COLUMNS = (
 )
 #: Measurement-chain effects a synthetic line test can hide besides the line library's.
 LINE_SENSOR_EFFECTS = ("sensor_inertia",)
+#: A load-cell chain's first-order low-pass a synthetic line test can hide: corner 20–60 Hz
+#: (assumed: a chain built to carry at least the 0–20 Hz band EN 50317 asks of a
+#: contact-force measurement, up to three times it).
+LINE_SENSOR_LOWPASS = Effect(
+    "sensor_lowpass",
+    LINE,
+    (
+        ParamSpec(
+            measurement.LOWPASS,
+            0.0,
+            1.0,
+            1e-3,
+            (1.0 / (2 * np.pi * 60.0), 1.0 / (2 * np.pi * 20.0)),
+            "assumed: corner 20–60 Hz (LINE_SENSOR_LOWPASS)",
+        ),
+    ),
+    "first-order low-pass of the load cells' chain",
+    MEASUREMENT,
+)
 
 
 def line_effects(base: Parameters) -> dict[str, Effect]:
     """The effects a synthetic line test on ``base`` can hide, by name: the line library's
-    and :data:`LINE_SENSOR_EFFECTS` (the load cells' inertia at ``base``'s strip mass)."""
-    sensed = measurement.inertia_effect(LINE, base.to_dict()[STRIP_MASS_PATH])
-    return {e.name: e for e in (*effects_for("line_test"), sensed)}
+    that ``base`` takes (:func:`~.line_problem.line_library`), :data:`LINE_SENSOR_EFFECTS`
+    (the load cells' inertia at ``base``'s strip mass) and :data:`LINE_SENSOR_LOWPASS`."""
+    flat = base.to_dict()
+    sensed = measurement.inertia_effect(LINE, flat[STRIP_MASS_PATH])
+    return {e.name: e for e in (*line_library(flat), sensed, LINE_SENSOR_LOWPASS)}
 
 
 def line_run(params: Parameters, rc: RunConditions, cache: Path | None = None) -> pd.DataFrame:
@@ -267,8 +319,8 @@ def write_line_experiment(
     least 25 % of the range's largest magnitude); noise as for the rig (white 0.3 %, bias
     and drift within ±0.5 % of each channel's range). A hidden measurement-chain effect
     (:func:`line_effects`: the load cells' inertia) acts on the noise-free contact forces,
-    before the noise. The experiment file declares :data:`LINE_BASE_SET` as the base model
-    whatever the line. ``cache``: a folder of noise-free runs shared by records
+    before the noise. The experiment file declares ``line.analysed_with`` as the base model
+    (:class:`LineSource`). ``cache``: a folder of noise-free runs shared by records
     (:func:`line_run`).
     """
 
@@ -298,6 +350,7 @@ def write_line_experiment(
             eval_spans=tuple(LINE_CONDITIONS["eval_spans"]),
             output_period_s=0.002,
             lowpass_hz=LINE_RECORD_LOWPASS_HZ,
+            time_step_s=line.time_step_s,
         )
         ts = line_run(params, rc, cache)
         table = {"time_s": ts["time_s"].to_numpy(), "position_m": ts["position_m"].to_numpy()}
@@ -324,9 +377,9 @@ def write_line_experiment(
         runs.append({"data": os.path.relpath(csv_folder / name, yaml_folder), "speed_kmh": speed})
     exp = {
         "kind": "line_test",
-        "model": {"parameter_set": LINE_BASE_SET, "overrides": {}},
+        "model": {"parameter_set": line.analysed_with, "overrides": {}},
         "runs": runs,
-        "conditions": LINE_CONDITIONS,
+        "conditions": line.conditions,
         "sensor": {"bias_fraction": 0.005, "drift_fraction": 0.005},
     }
     atomic_write_text(yaml_folder / f"{stem}.yaml", yaml.safe_dump(exp, sort_keys=False))

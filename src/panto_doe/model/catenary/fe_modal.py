@@ -92,6 +92,20 @@ def cutoff_hz(cp: fe.FECatenary, speed_m_per_s: float, band_hz: float) -> float:
     return DOPPLER_MARGIN * band_hz * c / (c - speed_m_per_s)
 
 
+def band_hz(lowpass_hz: float, output_period_s: float) -> float:
+    """The band of the contact force a run must carry, for :func:`cutoff_hz`.
+
+    The statistics' low-pass when the run filters (``lowpass_hz`` > 0). An unfiltered run
+    reports its force sampled every ``output_period_s``, and a record sampled so carries
+    0 to its Nyquist frequency ``1 / (2 output_period_s)`` (a line test compared sample by
+    sample sees no more); 0 (every mode) when the run reports every step
+    (``output_period_s`` 0). docs/fe_modal.md says where this holds.
+    """
+    if lowpass_hz > 0:
+        return lowpass_hz
+    return 0.5 / output_period_s if output_period_s > 0 else 0.0
+
+
 @lru_cache(maxsize=2)
 def _taut_line(cp: fe.FECatenary, n_spans: int) -> tuple[Any, ...]:
     """Static design, free-coordinate K and M of the taut line, the free coordinates'
@@ -317,7 +331,8 @@ def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnRe
     No element check on the step (the full line's): the modes are interpolated within an
     element by its Hermite functions, so a contact point may cross elements in one step.
     """
-    line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, b.run.lowpass_hz))
+    band = band_hz(b.run.lowpass_hz, b.run.output_period_s)
+    line = modal_line(cp, b.run.n_spans, cutoff_hz(cp, b.run.speed_m_per_s, band))
     stepper = _ModalStepper(b, cp, line, len(contacts))
     stepper.contacts = [_Contact(c, b.run.speed_m_per_s, cp) for c in contacts]
     stepper.step(0.0, complete=False)  # heights and compliances at t = 0
