@@ -133,13 +133,13 @@ def line_scenarios(
         for s in range(n_seeds):
             sc = Scenario("line_test", hidden, seed=offset + 4000 + 100 * i + s, fe_line=True)
             out.append(("fe_control", f"fe_{'+'.join(hidden) or 'none'}", sc))
+    for s in range(n_seeds if n_controls is None else n_controls):
+        sc = Scenario("line_test", seed=offset + 5900 + s, fe_line=True)
+        out.append(("fe_nothing", "white", sc))
     for i, name in enumerate(FE_SINGLES):
         for s in range(n_seeds):
             sc = Scenario("line_test", (name,), seed=offset + 5000 + 100 * i + s, fe_line=True)
             out.append(("fe_single", name, sc))
-    for s in range(n_seeds if n_controls is None else n_controls):
-        sc = Scenario("line_test", seed=offset + 5900 + s, fe_line=True)
-        out.append(("fe_nothing", "white", sc))
     return out
 
 

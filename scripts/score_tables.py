@@ -38,6 +38,7 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
+from panto_doe.doe.executors.sandbox import SINGLE_THREADED_BLAS
 from panto_doe.io import atomic_write_text
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -83,6 +84,12 @@ TABLES = {
     "line_test_fe_control": Table(
         "discrepancy_scores.py", ("--kinds", "line_test", "--seeds", "10", "--groups",
                                   "fe_control"), MODEL, ("line_test_fe_controls.csv",),
+    ),
+    "line_test_fe_reduced": Table(
+        "discrepancy_scores.py",
+        ("--kinds", "line_test", "--seeds", "3", "--controls", "10", "--groups", "fe_single",
+         "fe_nothing"),
+        MODEL,
     ),
     "driven_inverse_dynamics": Table(
         "driven_scores.py", ("--method", "inverse_dynamics", "--seeds", "10", "--controls", "20"),
@@ -140,17 +147,20 @@ def command_line(name: str, fresh: bool, seeds: int | None, controls: int | None
 def run_table(
     name: str, fresh: bool, seeds: int | None, controls: int | None, jobs: int, resume: bool
 ) -> None:
-    """Run one table's cases on this checkout (``resume``: keep the rows its CSV has)."""
+    """Run one table's cases on this checkout (``resume``: keep the rows its CSV has), one
+    BLAS thread a process as the DOE workers have (the reduced FE line's 4 × 4 matrix
+    exponentials, one per mode and run, cost 3 × more CPU with a thread pool per worker)."""
     table, out = TABLES[name], csv_path(name, fresh)
     offset = ["--seed-offset", str(FRESH_SEED_OFFSET)] if fresh else []
     resumable = resume and out.exists() and table.script != "sensor_scores.py"
+    env = {**os.environ, **SINGLE_THREADED_BLAS}
     options = _options(table, seeds, controls) + ["--resume"] * resumable
     if table.script == "sensor_scores.py":
         with tempfile.TemporaryDirectory() as records:
             subprocess.run(_python(table.script, "generate", "--out", records, *options,
-                                   *offset), check=True)  # fmt: skip
+                                   *offset), check=True, env=env)  # fmt: skip
             subprocess.run(_python(table.script, "analyse", records, "--csv", str(out),
-                                   "--workers", str(jobs)), check=True)  # fmt: skip
+                                   "--workers", str(jobs)), check=True, env=env)  # fmt: skip
     else:
         flags = (
             ("--csv", "--jobs")
@@ -160,6 +170,7 @@ def run_table(
         subprocess.run(
             _python(table.script, *options, *offset, flags[0], str(out), flags[1], str(jobs)),
             check=True,
+            env=env,
         )
 
 
