@@ -148,8 +148,8 @@ def run_table(
     name: str, fresh: bool, seeds: int | None, controls: int | None, jobs: int, resume: bool
 ) -> None:
     """Run one table's cases on this checkout (``resume``: keep the rows its CSV has), one
-    BLAS thread a process as the DOE workers have (the reduced FE line's 4 × 4 matrix
-    exponentials, one per mode and run, cost 3 × more CPU with a thread pool per worker)."""
+    BLAS thread a process, as the DOE workers have: the reduced FE line's 4 × 4 matrix
+    exponentials (one per mode and run) otherwise wake a thread pool per call."""
     table, out = TABLES[name], csv_path(name, fresh)
     offset = ["--seed-offset", str(FRESH_SEED_OFFSET)] if fresh else []
     resumable = resume and out.exists() and table.script != "sensor_scores.py"
@@ -236,11 +236,14 @@ def render() -> str:
         if current.name in commands and current.exists():
             table_csvs = [current]
             parts += [f"#   {commands[current.name]}", _rendered(table, table_csvs)]
-        else:
+        elif table.recorded:
             table_csvs = [SCORES / f for f in table.recorded]
             rerun, files = command_line(name, False, None, None), [p.name for p in table_csvs]
             parts.append(f"# NOT RERUN ({rerun}): the rows recorded in {', '.join(files)}")
             parts.append(_rendered(table, table_csvs))
+        else:
+            parts.append(f"# NOT RUN ({command_line(name, False, None, None)}): no rows yet")
+            continue
         if fresh.name in commands and fresh.exists():
             parts += [f"# fresh seeds:\n#   {commands[fresh.name]}", _rendered(table, [fresh])]
             parts.append(_beside(table, table_csvs, fresh))

@@ -1,3 +1,4 @@
+current_line_test_fe_reduced.csv: python scripts/score_tables.py run --tables line_test_fe_reduced
 current_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
 fresh_driven_output_error_500Hz.csv: python scripts/score_tables.py run --tables driven_output_error_500Hz
   --fresh --seeds 1 --controls 2
