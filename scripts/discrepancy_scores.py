@@ -19,6 +19,9 @@ FE-line negative controls (group ``fe_control``): the same pantograph on the FE 
 the verdict is ``unexplained`` and the residual is span-structured
 (line_problem.span_structure) — the catenary's model form dominates, no library effect
 explains it.
+The full FE line analysed on the reduced one (groups ``fe_single``, one effect of
+:data:`FE_SINGLES` hidden, passed as ``single``; ``fe_nothing``, nothing hidden, passed as
+``control``; synthetic.FE_LINE_REDUCED; ``--controls`` sets the number of ``fe_nothing``).
 
     python scripts/discrepancy_scores.py            # full table
     python scripts/discrepancy_scores.py --seeds 2 --kinds free_decay
@@ -26,6 +29,8 @@ explains it.
         --groups single control --labels aero_uplift head_friction white
     python scripts/discrepancy_scores.py --kinds line_test --seeds 10 \
         --groups fe_control
+    python scripts/discrepancy_scores.py --kinds line_test --seeds 3 --controls 10 \
+        --groups fe_single fe_nothing
 """
 
 from __future__ import annotations

@@ -14,6 +14,11 @@ the mean-force residual against v², on which the uplift acts one to one, so the
 nearly the answer) and stops as soon as a step changes the cost by less than ``LINE_TOL``
 (far below one BIC unit), within ``LINE_MAX_NFEV``.
 
+The library is the line-test effects whose parameters the base model has
+(:func:`line_library`): the lumped line's catenary effects on a lumped line, the FE line's on
+an FE line (``fe`` or the reduced ``fe_modal``, whose modes then carry the band of the
+record's sampling: ``fe_modal.band_hz``).
+
 Fingerprints: mean total force against v² (aerodynamic uplift), σ against speed, and the
 amplitude of the residual at the span and dropper wavelengths.
 
