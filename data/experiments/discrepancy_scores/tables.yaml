@@ -1,4 +1,5 @@
 current_driven_inverse_dynamics.csv: python scripts/score_tables.py run --tables driven_inverse_dynamics
+current_line_test_fe_reduced.csv: python scripts/score_tables.py run --tables line_test_fe_reduced
 current_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
 fresh_driven_inverse_dynamics.csv: python scripts/score_tables.py run --tables driven_inverse_dynamics
   --fresh --seeds 2 --controls 4
