@@ -17,16 +17,19 @@ from __future__ import annotations
 import dataclasses
 import math
 import os
+import sys
 import time
+from pathlib import Path
 from unittest import mock
 
 for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_name, "1")  # one BLAS thread, as the DOE workers
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))  # the generators
 
 import numpy as np  # noqa: E402
+from generators.synthetic import FE_LINE_REDUCED, LINE_CONDITIONS  # noqa: E402
 
 from panto_doe.discrepancy.line_problem import STRIPS  # noqa: E402
-from panto_doe.discrepancy.synthetic import FE_LINE_REDUCED, LINE_CONDITIONS  # noqa: E402
 from panto_doe.model import RunConditions, load_parameter_set, simulate  # noqa: E402
 from panto_doe.model.catenary import fe_modal  # noqa: E402
 

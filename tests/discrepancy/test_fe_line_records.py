@@ -17,12 +17,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+from generators.synthetic import FE_LINE_REDUCED, write_line_experiment
 
-from panto_doe.discrepancy.experiment import load_experiment
 from panto_doe.discrepancy.fitting import fit
 from panto_doe.discrepancy.line_problem import STRIPS, line_case, line_problem
+from panto_doe.discrepancy.loading import load_experiment
 from panto_doe.discrepancy.search import nrmse
-from panto_doe.discrepancy.synthetic import FE_LINE_REDUCED, write_line_experiment
 
 SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
 
