@@ -22,8 +22,10 @@ import time
 from pathlib import Path
 from unittest import mock
 
-for _name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_name, "1")  # one BLAS thread, as the DOE workers
+from panto_doe.doe.executors.sandbox import SINGLE_THREADED_BLAS  # imports no numpy
+
+for _name, _value in SINGLE_THREADED_BLAS.items():
+    os.environ.setdefault(_name, _value)  # one BLAS thread, as the DOE workers
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))  # the generators
 
 import numpy as np  # noqa: E402
