@@ -88,3 +88,21 @@ def test_the_search_tries_only_the_candidates(tmp_path):
     _, outcome = diagnose(load_experiment(path))
     tried = {name for c in outcome.candidates for name in c.name.split("+")}
     assert tried <= {"friction", "stiffness"} and "friction" in tried
+
+
+def test_an_effect_the_model_cannot_take_is_refused_not_dropped(tmp_path):
+    """A lumped line has no FE contact-wire mass: naming it is an error before any fit,
+    listing the effects this record's model takes."""
+    path = _experiment(
+        tmp_path, "line_test_aero_uplift", "candidates: [aero_uplift, contact_wire_mass]\n"
+    )
+    with pytest.raises(InputError) as caught:
+        diagnose(load_experiment(path))
+    error = caught.value
+    assert (error.file, error.field, error.value) == (
+        str(path),
+        "candidates",
+        ["contact_wire_mass"],
+    )
+    allowed = error.allowed.split(", ")
+    assert "aero_uplift" in allowed and "contact_wire_mass" not in allowed

@@ -95,15 +95,16 @@ def diagnose(exp: KindExperiment) -> tuple[Case, SearchOutcome]:
     first = p.channel == p.channel[0]
     period = 1.0 / max(dominant_frequency_hz(p.t[first], p.y[first]), 1e-9)
     library = case.library + measurement_effects((p.kind,), period, p.sensed_mass_kg)
-    library = restrict(library, exp.candidates)  # the experiment's candidates: (default all)
-    if not library:  # e.g. sensor_inertia alone for a pantograph without strips
+    inapplicable = sorted(set(exp.candidates) - {e.name for e in library})
+    if inapplicable:  # e.g. an FE-line effect on a lumped line, sensor_inertia without strips
         raise InputError(
-            "none of the candidates applies to this record",
+            "these candidates do not apply to this record's model (it has not their parameters)",
             file=str(exp.path),
             field="candidates",
-            value=list(exp.candidates),
-            allowed=", ".join(e.name for e in case.library) + " or a measurement effect",
+            value=inapplicable,
+            allowed=", ".join(e.name for e in library),
         )
+    library = restrict(library, exp.candidates)  # the experiment's candidates: (default all)
     outcome = search(
         p,
         library,
