@@ -1,4 +1,6 @@
 current_driven_inverse_dynamics.csv: python scripts/score_tables.py run --tables driven_inverse_dynamics
+current_driven_output_error_50Hz.csv: python scripts/score_tables.py run --tables
+  driven_output_error_50Hz
 current_line_test_fe_reduced.csv: python scripts/score_tables.py run --tables line_test_fe_reduced
 current_rig_force_displacement.csv: python scripts/score_tables.py run --tables rig_force_displacement
 fresh_driven_inverse_dynamics.csv: python scripts/score_tables.py run --tables driven_inverse_dynamics
