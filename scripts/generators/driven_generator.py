@@ -122,17 +122,23 @@ def simulate_exact(sys_: TrueSystem, u: Multisine, t_out: np.ndarray, rtol: floa
         stop.terminal = friction > 0
         stop.direction = -s
         grid = t_out[t_out > t]
-        sol = solve_ivp(
-            rhs,
-            (t, t_end),
-            state,
-            method="DOP853",
-            t_eval=grid,
-            events=stop,
-            rtol=rtol,
-            atol=1e-12,
-            max_step=max_step,
-        )
+        for first_step in _first_steps(sys_, u, state, t, s, max_step):
+            sol = solve_ivp(
+                rhs,
+                (t, t_end),
+                state,
+                method="DOP853",
+                t_eval=grid,
+                events=stop,
+                rtol=rtol,
+                atol=1e-12,
+                max_step=max_step,
+                first_step=first_step,
+            )
+            if not (sol.status == 1 and sol.t_events[0].size and sol.t_events[0][0] <= t):
+                break  # the phase moved on (an event at its own start is no stop: retry)
+        else:
+            raise RuntimeError(f"stick-slip phase at t = {t} s makes no progress")
         if len(sol.t):  # empty (a list) when the phase ends before the next output sample
             times.extend(sol.t.tolist())
             xs.extend(sol.y[0].tolist())
@@ -146,6 +152,33 @@ def simulate_exact(sys_: TrueSystem, u: Multisine, t_out: np.ndarray, rtol: floa
     order = np.argsort(times, kind="stable")
     x = np.interp(t_out, np.asarray(times)[order], np.asarray(xs)[order])
     return x, stuck_time / max(t_end, 1e-12)
+
+
+#: Retries of a slip phase whose stop event fired at its own start, each with half the
+#: previous first step: the analytic first step below leaves v of the slip's sign unless
+#: the force's curvature matters within it, and 2⁻²⁰ of it leaves v's sign to rounding.
+_FIRST_STEP_RETRIES = 20
+
+
+def _first_steps(sys_: TrueSystem, u: Multisine, state: np.ndarray, t: float, s: float, max_step):
+    """First steps to try for a slip phase from ``state`` at ``t`` in direction ``s``:
+    solve_ivp's own choice, then (from rest) steps short enough to stay on this side of v = 0.
+
+    From rest the velocity is v(h) ≈ a h + ȧ h²/2 with a = (u − f_e(x) − F s)/m (sign s)
+    and ȧ = (u̇ − C a)/m; a first step beyond 2a/(−ȧ) lands where v has come back through 0
+    (a slip shorter than the solver's step), the stop event's sign test then sees the zero
+    at the phase's start and returns it — the loop would restart the same phase for ever.
+    Half that bound keeps v(h) ≥ a h/2 of sign s, so the event is the true stop.
+    """
+    yield None
+    if abs(state[1]) > 1e-12:
+        return
+    m = sys_.mass_kg
+    a = (float(u(t)) - float(sys_.elastic(state[0])) - sys_.friction_N * s) / m
+    a_dot = (float(u.derivative(t)) - sys_.viscous_damping_Ns_per_m * a) / m
+    h = min(max_step, abs(a) / max(abs(a_dot), 1e-300))
+    for k in range(_FIRST_STEP_RETRIES):
+        yield h * 0.5 ** (k + 1)
 
 
 def _static_position(sys_: TrueSystem, load: float) -> float:

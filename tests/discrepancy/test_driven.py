@@ -118,6 +118,49 @@ def test_generator_sampling_does_not_change_the_motion() -> None:
     assert stuck_coarse == pytest.approx(stuck_fine, abs=1e-6)
 
 
+def _record_7003(t_end: float = 9.5):
+    """Friction record 7003 of scripts/interval_coverage.py up to ``t_end``: at 9.431 s it
+    reverses for a slip shorter than DOP853's first step."""
+    rng = np.random.default_rng(7003)
+    friction = rng.uniform(0.02, 0.06) * 50.0  # the score table's draw (driven_scores.hidden)
+    return TrueSystem(**{**SPRING, "friction_N": friction}), multisine(rng, 0.5, 15.0, 50.0)
+
+
+def test_generator_finishes_a_slip_shorter_than_the_solver_step(monkeypatch) -> None:
+    """The stop event of that slip fired at the phase's own start and the loop restarted
+    the same phase for ever (> 14 CPU-min); now it ends in a bounded number of phases
+    (217 for the 9.5 s; the stalled loop passes 1000 within seconds)."""
+    import generators.driven_generator as gen
+    from scipy.integrate import solve_ivp
+
+    calls = []
+
+    def counted(*args, **kwargs):
+        calls.append(args[1][0])
+        assert len(calls) < 1000, "the stick-slip loop makes no progress"
+        return solve_ivp(*args, **kwargs)
+
+    monkeypatch.setattr(gen, "solve_ivp", counted)
+    x, stuck = simulate_exact(*_record_7003(), np.arange(0.0, 9.5, 0.02))
+    assert 0 < stuck < 1 and np.ptp(x) > 0
+
+
+@pytest.mark.slow
+def test_generator_short_slip_is_the_motion_at_a_smaller_step() -> None:
+    """The retried phase is the true motion: the record equals the one at a third of the
+    solver's largest step (an extra 60 Hz line of zero amplitude), which needs no retry,
+    to 1e-9 of the travel (DOP853 at rtol 1e-9; measured 3e-13)."""
+    import generators.driven_generator as gen
+
+    sys_, u = _record_7003()
+    t = np.arange(0.0, 9.5, 0.02)
+    finer = gen.Multisine(
+        np.append(u.freqs_hz, 60.0), np.append(u.amps, 0.0), np.append(u.phases, 0.0)
+    )
+    x = simulate_exact(sys_, u, t)[0]
+    assert np.max(np.abs(x - simulate_exact(sys_, finer, t)[0])) < 1e-9 * np.ptp(x)
+
+
 class _Sampled:
     """The sampled force, linear between samples (what output_error drives the model by)."""
 
