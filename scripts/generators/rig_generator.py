@@ -7,8 +7,9 @@ force law (:mod:`panto_doe.model.forces`) or its sensor models
 
 - the law is written again with a *sharp* end-stop kink, a stiff top stop with a sharp
   onset and *exact* Coulomb friction: while the mass is at rest it sticks as long as the
-  net elastic force is within ±F; a velocity that changes sign within a step ends the
-  step at rest (the crossing found by linear interpolation);
+  net elastic force is within ±F; a velocity that changes sign within a step comes to
+  rest at the crossing (found by linear interpolation) and sticks or slips on from there
+  for the rest of the step;
 - classic fourth-order Runge–Kutta at a fixed step (the workflow: Störmer–Verlet with
   implicit half-steps on tabulated forces);
 - its own continuous-time sensors, integrated with the state: a pure delay (a history of
@@ -133,20 +134,39 @@ def true_motion(rig: TrueRig, duration_s: float, h: float = 2e-5) -> tuple[np.nd
     out = np.empty(n)
     for i in range(n):
         out[i] = z
-        share = i * h / duration_s
-        if v == 0.0:
-            net = rig.load_N - _spring(rig, z, share)
-            if abs(net) <= rig.coulomb_N:
-                continue  # sticking: friction balances the net force
-            direction = float(np.sign(net))
-        else:
-            direction = float(np.sign(v))
-        z_new, v_new = _rk4(rig, z, v, direction, share, h)
-        if rig.coulomb_N > 0.0 and v != 0.0 and np.sign(v_new) != np.sign(v):
-            theta = v / (v - v_new)  # the velocity reaches zero inside the step: rest there
-            z_new, v_new = z + theta * (z_new - z), 0.0
-        z, v = z_new, v_new
+        z, v = _coulomb_step(rig, z, v, i * h / duration_s, h)
     return np.arange(n) * h, out
+
+
+def _direction(rig: TrueRig, z: float, v: float, share: float) -> float:
+    """Sign of the friction force's velocity: ẋ's, or at rest the net force's (0: sticks)."""
+    if v != 0.0:
+        return float(np.sign(v))
+    net = rig.load_N - _spring(rig, z, share)
+    return 0.0 if abs(net) <= rig.coulomb_N else float(np.sign(net))
+
+
+def _coulomb_step(rig: TrueRig, z: float, v: float, share: float, h: float):
+    """One step of h. A velocity that changes sign within the step comes to rest at the
+    crossing (θ h, θ by linear interpolation of ẋ; the motion to it by a step of θ h) and
+    the rest of the step, (1 − θ) h, sticks or slips from there as the net force says —
+    ending the whole step at rest would lose (1 − θ) h of motion at every reversal, a
+    first-order error (5·10⁻⁴ of the range at h = 2·10⁻⁵ s on a friction record)."""
+    direction = _direction(rig, z, v, share)
+    if direction == 0.0:
+        return z, 0.0  # sticking: friction balances the net force
+    z_new, v_new = _rk4(rig, z, v, direction, share, h)
+    if rig.coulomb_N == 0.0 or np.sign(v_new) == direction:
+        return z_new, v_new
+    theta = v / (v - v_new) if v != 0.0 else 0.0
+    z_rest, _ = _rk4(rig, z, v, direction, share, theta * h)
+    direction = _direction(rig, z_rest, 0.0, share)
+    if direction == 0.0 or theta >= 1.0:
+        return z_rest, 0.0
+    z_new, v_new = _rk4(rig, z_rest, 0.0, direction, share, (1.0 - theta) * h)
+    if np.sign(v_new) != direction:  # a slip shorter than the step's remainder: at rest
+        return z_rest, 0.0
+    return z_new, v_new
 
 
 def sense(t: np.ndarray, z: np.ndarray, sensor: Sensor) -> np.ndarray:

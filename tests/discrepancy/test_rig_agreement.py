@@ -15,6 +15,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from generators.rig_generator import TrueRig, true_motion
 from generators.synthetic import RIG
 
 from panto_doe.discrepancy import rig_fast
@@ -22,7 +23,9 @@ from panto_doe.discrepancy.rig_problem import (
     CONTACT_STEP_S,
     FAST_RIG_RMS_ERROR,
     STEP_ERROR_SHARE,
+    creep_vreg,
     fit_step_s,
+    kink_smoothing_m,
 )
 from panto_doe.model import rig as exudyn_rig
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
@@ -126,3 +129,45 @@ def test_zero_end_stop_stiffness_means_no_end_stop():
     z = np.array([0.02, 0.05])
     f = suspension_force(NUMPY_MATH, z, np.zeros(2), susp.law())
     np.testing.assert_allclose(f, 10 + 1000 * z, atol=1e-9)
+
+
+@pytest.mark.parametrize("friction_N", [0.0, 0.3])
+def test_fast_rig_converges_to_the_sharp_stop_and_exact_sticking(friction_N):
+    """A decay whose equilibrium lies 0.04 mm past the end stop (and, with friction, ends
+    stuck beside it), against the independent generator's sharp kink and exact Coulomb
+    sticking (RK4 at 2·10⁻⁵ s; its own error < 10⁻⁷ of the range): at the smoothing and
+    regularisation the workflow picks for the generator's noise (kink_smoothing_m,
+    creep_vreg) the fast rig's error is below σ/10 at the record's step and falls when the
+    step is halved; at the law's default rounding (±0.02 mm) the kink alone leaves more
+    than σ/10 (measured 1.73 σ frictionless, 0.37 σ with friction). σ/10 and not the step
+    rule's σ/20: the rule's error constant is set on decays that do not linger at the kink
+    (measured here 0.06 σ frictionless, 0.03 σ with friction)."""
+    true = TrueRig(
+        mass_kg=0.8,
+        load_N=50.0,
+        release_m=0.038,
+        stop_at_m=0.0396,
+        stop_stiffness_N_per_m=9550.0,
+        coulomb_N=friction_N,
+    )
+    t_fine, z_fine = true_motion(true, 3.0)
+    t = np.arange(0.0, 3.0, 2e-3)
+    exact = np.interp(t, t_fine, z_fine)
+    sigma = 0.002 * np.ptp(exact)  # the generator's default noise (rig_generator.Sensor)
+    rig = RigConditions(mass_kg=0.8, static_load_N=50.0, initial_compression_m=0.038)
+    susp = HeadSuspension(
+        10.0,
+        1000.0,
+        0.0396,
+        9550.0,
+        2.6,
+        friction_N,
+        friction_regularisation_velocity_m_per_s=creep_vreg(sigma, 3.0),
+        end_stop_smoothing_m=kink_smoothing_m(sigma),
+    )
+    step = fit_step_s(sigma, float(np.ptp(exact)))
+    error = _rms(rig_fast.simulate_free_decay(susp, rig, t, step), exact)
+    finer = _rms(rig_fast.simulate_free_decay(susp, rig, t, step / 2), exact)
+    rounded = dataclasses.replace(susp, end_stop_smoothing_m=2e-5)
+    assert error < 0.1 * sigma and finer < error
+    assert _rms(rig_fast.simulate_free_decay(rounded, rig, t, step), exact) > 0.1 * sigma

@@ -28,6 +28,9 @@ from panto_doe.model.suspension import HeadSuspension
 VelocityTerm = Callable[[np.ndarray], np.ndarray]
 #: Time step of the fast integrator [s]; a test halves it and compares (step convergence).
 STEP_S = 2e-4
+#: Spacing of the elastic table [m], at most half the end-stop smoothing (the table's
+#: linear interpolation then follows the rounded kink: error ≤ (K_B − K) e/64, a sixteenth
+#: of the rounding's own (K_B − K) e/4).
 _Z_SPACING_M = 5e-6
 _V_MAX_M_PER_S = 20.0
 _N_V = 4001
@@ -37,7 +40,8 @@ def _tables(susp: HeadSuspension, z_max_m: float, extra: Sequence[VelocityTerm] 
     """Tabulate the elastic and dissipative parts of the law for one parameter vector;
     ``extra`` velocity-only force terms (effects' own, effects.force_terms) join the latter."""
     law = susp.law()
-    z_grid = np.arange(-0.005, z_max_m + 0.005, _Z_SPACING_M)
+    dz = min(_Z_SPACING_M, law.end_stop_smoothing_m / 2.0)  # the rounded kink resolved
+    z_grid = np.arange(-0.005, z_max_m + 0.005, dz)
     elastic = suspension_force(NUMPY_MATH, z_grid, np.zeros_like(z_grid), law)
     v0 = max(law.friction_regularisation_velocity_m_per_s, 1e-9) / 20.0
     u_max = np.arcsinh(_V_MAX_M_PER_S / v0)
@@ -49,7 +53,7 @@ def _tables(susp: HeadSuspension, z_max_m: float, extra: Sequence[VelocityTerm] 
     )
     for term in extra:
         dissipative = dissipative + term(v_grid) - term(np.zeros(1))[0]
-    return z_grid[0], _Z_SPACING_M, elastic, v0, u_grid[0], u_grid[1] - u_grid[0], dissipative
+    return z_grid[0], dz, elastic, v0, u_grid[0], u_grid[1] - u_grid[0], dissipative
 
 
 def simulate_free_decay(

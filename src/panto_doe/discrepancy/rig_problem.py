@@ -157,10 +157,27 @@ def creep_vreg(sigma: float, duration_s: float) -> float:
     """Friction regularisation velocity for fitting a free decay [m/s].
 
     A tanh law lets a "stuck" mass creep at up to ≈ v_reg; other tools may model exact
-    stiction. Creep over the record must stay below the noise: v_reg = σ̂ / T, at most the
-    rig default 10⁻⁴ m/s and at least 10⁻⁶ m/s (the implicit integrator takes any value).
-    """
-    return float(np.clip(sigma / max(duration_s, 1e-9), 1e-6, 1e-4))
+    stiction. Creep over the record stays below the step rule's share of the noise, σ̂/20
+    (:data:`STEP_ERROR_SHARE`): v_reg = σ̂ / (20 T), at most the rig default 10⁻⁴ m/s and
+    at least 10⁻⁸ m/s (the implicit integrator takes any value). At σ̂ / T a decay that
+    sticks near its equilibrium for 2 s left 0.48 σ̂ RMS against exact sticking
+    (noise-free; tests/discrepancy/test_rig_agreement.py), at σ̂ / (20 T) 0.03 σ̂."""
+    return float(np.clip(STEP_ERROR_SHARE * sigma / max(duration_s, 1e-9), 1e-8, 1e-4))
+
+
+def kink_smoothing_m(sigma: float) -> float:
+    """End-stop smoothing for fitting a free decay [m].
+
+    The rig's end stop is a sharp kink; the law rounds it over ±e, which moves the
+    compression by up to ≈ e/4 where the motion lingers near the kink (a decaying motion
+    whose equilibrium lies near S ends there). That error stays below the step rule's share
+    of the noise, σ̂/20 (:data:`STEP_ERROR_SHARE`): e = σ̂/5, at most the rig default
+    2·10⁻⁵ m and at least 5·10⁻⁷ m (the elastic table's spacing follows e,
+    :mod:`panto_doe.discrepancy.rig_fast`). At the default, a record of noise 6 µm whose
+    equilibrium is 0.04 mm past S fitted K_B +0.94 % off (noise-free, 3.3 σ̂ RMS residual),
+    at 1 µm +0.007 % (0.006 σ̂)."""
+    default = HeadSuspension.__dataclass_fields__["end_stop_smoothing_m"].default
+    return float(np.clip(4.0 * STEP_ERROR_SHARE * sigma, 5e-7, default))
 
 
 def predict_rig(
@@ -201,6 +218,8 @@ def rig_problem(exp: Experiment) -> Problem:
         if "friction_regularisation_velocity_m_per_s" not in exp.suspension_given:
             vreg = creep_vreg(sigma_y, float(np.ptp(t)))
             susp = susp.with_values({"friction_regularisation_velocity_m_per_s": vreg})
+        if "end_stop_smoothing_m" not in exp.suspension_given:
+            susp = susp.with_values({"end_stop_smoothing_m": kink_smoothing_m(sigma_y)})
     else:
         y = table["force_N"].to_numpy()
         motion = imposed_motion(t, table["displacement_m"].to_numpy())
