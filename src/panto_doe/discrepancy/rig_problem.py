@@ -8,13 +8,13 @@ import numpy as np
 from scipy.signal import savgol_coeffs, savgol_filter
 
 from panto_doe.discrepancy import rig_fast
-from panto_doe.discrepancy.effects import force_terms
+from panto_doe.discrepancy.effects import Effect, force_terms
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fingerprints import (
     force_displacement_fingerprint,
     free_decay_fingerprint,
 )
-from panto_doe.discrepancy.fitting import Problem, noise_std
+from panto_doe.discrepancy.fitting import Problem, evaluate, noise_std
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.rig import RigConditions
 from panto_doe.model.suspension import HeadSuspension
@@ -268,6 +268,31 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
     return force_displacement_fingerprint(z, v, problem.y)
 
 
+#: Levels and points of the friction start's zoom (:func:`zoomed_start`).
+ZOOM_LEVELS, ZOOM_POINTS = 3, 12
+
+
+def zoomed_start(problem: Problem, name: str, low: float, high: float) -> dict[str, float]:
+    """The best value of one parameter on a log grid that zooms in on its best point.
+
+    A free decay that sticks has a cost with many local minima in the friction force:
+    the number of reversals before the mass sticks, and with it the rest position, jumps
+    with F, leaving basins a few per cent wide (±3 % about the true value on the noisy
+    record 8005 of scripts/interval_coverage.py) — narrower than the effect's fixed starts
+    (ratio 1.7), so a descent from the best of those ended in a neighbouring minimum on two
+    records in seven. Each level evaluates :data:`ZOOM_POINTS` values log-spaced between
+    the previous best's neighbours (ratios 1.7, 1.1, 1.02 after three levels, one cheap
+    evaluation each: the problem's coarse prediction when it has one)."""
+    cheap = problem.coarse or problem
+    mask = np.ones(problem.y.size, bool)
+    for _ in range(ZOOM_LEVELS):
+        grid = np.geomspace(low, high, ZOOM_POINTS)
+        cost = [evaluate(cheap, {name: float(v)}, 1, mask).rss for v in grid]
+        best = int(np.argmin(cost))
+        low, high = grid[max(best - 1, 0)], grid[min(best + 1, grid.size - 1)]
+    return {name: float(grid[best])}
+
+
 def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     """Start values per effect informed by the fingerprint (the effects' own fixed starts
     across the range, :attr:`Effect.seeds`, are added by the search).
@@ -278,6 +303,8 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     half-gap between branches is F, the low slope K, the intercept P, the kink S and the
     high slope K_B. End stops start on a grid of six S between the equilibrium (or 10 % of
     the travel) and the largest compression, each with K_B = 3 K and 8 K (local minima).
+    A free decay's friction also starts from :func:`zoomed_start` (computed once, when the
+    search first asks).
     """
     base = problem.base
     m, load = exp.rig.mass_kg, exp.rig.static_load_N
@@ -322,4 +349,12 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
                     "end_stop_stiffness_N_per_m": max(fp["slope_high_N_per_m"], k),
                 }
             )
-    return lambda eff: seeds.get(eff.name, [])
+    zoomed: dict[str, dict[str, float]] = {}  # the friction start, once per record
+
+    def seeds_of(eff: Effect) -> list[dict[str, float]]:
+        if exp.kind == "free_decay" and eff.name == "friction" and not zoomed:
+            fixed = [seed["friction_N"] for seed in eff.seeds]
+            zoomed.update(zoomed_start(problem, "friction_N", min(fixed), max(fixed)))
+        return [*seeds.get(eff.name, []), *([dict(zoomed)] if eff.name == "friction" else [])]
+
+    return seeds_of
