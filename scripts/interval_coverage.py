@@ -254,6 +254,10 @@ def run_case(case: Case) -> list[dict]:
     ]
 
 
+#: The refitted base values the driven records check beside the effect's parameters.
+REFITTED = ("mass_kg",)
+
+
 def table(rows: list[dict]) -> str:
     """Coverage and median relative width per kind, hidden effect and parameter (rows
     without a kind are driven records), and beside them the coverage where the search
@@ -277,6 +281,12 @@ def table(rows: list[dict]) -> str:
                 f"| {_share(p, at_optimum=True)} |"
             )
     lines.append(f"\nall intervals: {_share(checked)} contain the true value")
+    refits = checked["parameter"].isin(REFITTED)
+    if refits.any():
+        lines.append(
+            f"effects' parameters: {_share(checked[~refits])}; "
+            f"refitted ({', '.join(REFITTED)}): {_share(checked[refits])}"
+        )
     if "local_optimum" in checked:
         lines.append(f"where the search reached its optimum: {_share(checked, True)}")
     return "\n".join(lines)

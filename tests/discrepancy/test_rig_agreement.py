@@ -16,7 +16,7 @@ import dataclasses
 import numpy as np
 import pytest
 from generators.rig_generator import TrueRig, true_motion
-from generators.synthetic import RIG
+from generators.synthetic import BASE, RIG
 
 from panto_doe.discrepancy import rig_fast
 from panto_doe.discrepancy.rig_problem import (
@@ -135,39 +135,30 @@ def test_zero_end_stop_stiffness_means_no_end_stop():
 def test_fast_rig_converges_to_the_sharp_stop_and_exact_sticking(friction_N):
     """A decay whose equilibrium lies 0.04 mm past the end stop (and, with friction, ends
     stuck beside it), against the independent generator's sharp kink and exact Coulomb
-    sticking (RK4 at 2·10⁻⁵ s; its own error < 10⁻⁷ of the range): at the smoothing and
-    regularisation the workflow picks for the generator's noise (kink_smoothing_m,
+    sticking (RK4 at 2·10⁻⁵ s, its error ≈ 10⁻⁷ of the range on decays that stick): at the
+    smoothing and regularisation the workflow picks for the generator's noise (kink_smoothing_m,
     creep_vreg) the fast rig's error is below σ/10 at the record's step and falls when the
     step is halved; at the law's default rounding (±0.02 mm) the kink alone leaves more
     than σ/10 (measured 1.73 σ frictionless, 0.37 σ with friction). σ/10 and not the step
     rule's σ/20: the rule's error constant is set on decays that do not linger at the kink
     (measured here 0.06 σ frictionless, 0.03 σ with friction)."""
-    true = TrueRig(
-        mass_kg=0.8,
-        load_N=50.0,
-        release_m=0.038,
-        stop_at_m=0.0396,
-        stop_stiffness_N_per_m=9550.0,
-        coulomb_N=friction_N,
-    )
+    stop = {"stop_at_m": 0.0396, "stop_stiffness_N_per_m": 9550.0, "coulomb_N": friction_N}
+    true = TrueRig(RIG.mass_kg, RIG.static_load_N, RIG.initial_compression_m, **stop)
     t_fine, z_fine = true_motion(true, 3.0)
     t = np.arange(0.0, 3.0, 2e-3)
     exact = np.interp(t, t_fine, z_fine)
     sigma = 0.002 * np.ptp(exact)  # the generator's default noise (rig_generator.Sensor)
-    rig = RigConditions(mass_kg=0.8, static_load_N=50.0, initial_compression_m=0.038)
-    susp = HeadSuspension(
-        10.0,
-        1000.0,
-        0.0396,
-        9550.0,
-        2.6,
-        friction_N,
+    susp = dataclasses.replace(
+        BASE,  # the generator's own rig (TrueRig's defaults), with its end stop and friction
+        end_stop_distance_m=true.stop_at_m,
+        end_stop_stiffness_N_per_m=true.stop_stiffness_N_per_m,
+        friction_N=friction_N,
         friction_regularisation_velocity_m_per_s=creep_vreg(sigma, 3.0),
         end_stop_smoothing_m=kink_smoothing_m(sigma),
     )
     step = fit_step_s(sigma, float(np.ptp(exact)))
-    error = _rms(rig_fast.simulate_free_decay(susp, rig, t, step), exact)
-    finer = _rms(rig_fast.simulate_free_decay(susp, rig, t, step / 2), exact)
+    error = _rms(rig_fast.simulate_free_decay(susp, RIG, t, step), exact)
+    finer = _rms(rig_fast.simulate_free_decay(susp, RIG, t, step / 2), exact)
     rounded = dataclasses.replace(susp, end_stop_smoothing_m=2e-5)
     assert error < 0.1 * sigma and finer < error
-    assert _rms(rig_fast.simulate_free_decay(rounded, rig, t, step), exact) > 0.1 * sigma
+    assert _rms(rig_fast.simulate_free_decay(rounded, RIG, t, step), exact) > 0.1 * sigma
