@@ -139,7 +139,7 @@ def test_fast_rig_converges_to_the_sharp_stop_and_exact_sticking(friction_N):
     smoothing and regularisation the workflow picks for the generator's noise (kink_smoothing_m,
     creep_vreg) the fast rig's error is below σ/10 at the record's step and falls when the
     step is halved; at the law's default rounding (±0.02 mm) the kink alone leaves more
-    than σ/10 (measured 1.73 σ frictionless, 0.37 σ with friction). σ/10 and not the step
+    than σ/10 (measured 1.73 σ frictionless, 0.14 σ with friction). σ/10 and not the step
     rule's σ/20: the rule's error constant is set on decays that do not linger at the kink
     (measured here 0.06 σ frictionless, 0.03 σ with friction)."""
     stop = {"stop_at_m": 0.0396, "stop_stiffness_N_per_m": 9550.0, "coulomb_N": friction_N}
