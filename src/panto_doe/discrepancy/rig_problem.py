@@ -268,8 +268,14 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
     return force_displacement_fingerprint(z, v, problem.y)
 
 
-#: Levels and points of the friction start's zoom (:func:`zoomed_start`).
+#: Levels and points of a start's zoom (:func:`zoomed_start`).
 ZOOM_LEVELS, ZOOM_POINTS = 3, 12
+#: Free-decay effects whose cost has basins narrower than their starts' spacing, each
+#: started from :func:`zoomed_start` over its physical range and fixed starts: friction
+#: (the reversals before sticking) and stiffness (the phase a frequency error piles up
+#: over the record's cycles: on record 8201 of scripts/interval_coverage.py the fit from
+#: the base value and the fingerprint ended at K = 1119 N/m for 1219, from the zoom at 1219.3).
+ZOOMED_EFFECTS = ("friction", "stiffness")
 
 
 def zoomed_start(problem: Problem, name: str, low: float, high: float) -> dict[str, float]:
@@ -303,8 +309,8 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     half-gap between branches is F, the low slope K, the intercept P, the kink S and the
     high slope K_B. End stops start on a grid of six S between the equilibrium (or 10 % of
     the travel) and the largest compression, each with K_B = 3 K and 8 K (local minima).
-    A free decay's friction also starts from :func:`zoomed_start` (computed once, when the
-    search first asks).
+    A free decay's :data:`ZOOMED_EFFECTS` also start from :func:`zoomed_start` (computed
+    once, when the search first asks).
     """
     base = problem.base
     m, load = exp.rig.mass_kg, exp.rig.static_load_N
@@ -349,12 +355,15 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
                     "end_stop_stiffness_N_per_m": max(fp["slope_high_N_per_m"], k),
                 }
             )
-    zoomed: dict[str, dict[str, float]] = {}  # the friction start, once per record
+    zoomed: dict[str, dict[str, float]] = {}  # once per record and effect
 
     def seeds_of(eff: Effect) -> list[dict[str, float]]:
-        if exp.kind == "free_decay" and eff.name == "friction" and not zoomed:
-            fixed = [seed["friction_N"] for seed in eff.seeds]
-            zoomed.update(zoomed_start(problem, "friction_N", min(fixed), max(fixed)))
-        return [*seeds.get(eff.name, []), *([dict(zoomed)] if eff.name == "friction" else [])]
+        if exp.kind != "free_decay" or eff.name not in ZOOMED_EFFECTS:
+            return list(seeds.get(eff.name, []))
+        if eff.name not in zoomed:
+            (spec,) = eff.params
+            span = [*spec.physical, *(seed[spec.name] for seed in eff.seeds)]
+            zoomed[eff.name] = zoomed_start(problem, spec.name, min(span), max(span))
+        return [*seeds.get(eff.name, []), zoomed[eff.name]]
 
     return seeds_of
