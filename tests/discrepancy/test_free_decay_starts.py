@@ -33,3 +33,26 @@ def test_zoomed_friction_start_reaches_the_basin_the_fixed_starts_miss(tmp_path)
     assert start["friction_N"] == pytest.approx(true, rel=0.03)
     fitted = fit(problem, list(friction.params), [start]).values["friction_N"]
     assert fitted == pytest.approx(true, rel=0.01)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("hidden", "seed", "name"),
+    [("stiffness", 8201, "stiffness_N_per_m"), ("preload", 8301, "preload_N")],
+)
+def test_zoomed_start_reaches_the_stiffness_and_preload_basins(
+    tmp_path, hidden, seed, name
+) -> None:
+    """Records 8201 (K 1219 N/m) and 8301 (P 13.66 N): the descent from the base model's
+    value ends in another minimum (K 1119, P 12.37 in the search), the one from the zoom
+    over the effect's physical range within 0.1 % (the intervals' half-widths are ≤ 0.02 %
+    on these records, so 0.1 % is inside the basin and outside the other minimum)."""
+    path, truth = free_decay_record(
+        tmp_path, Case("free_decay", hidden, seed), np.random.default_rng(seed)
+    )
+    problem = rig_problem(load_experiment(path))
+    spec = effect(hidden, "free_decay").params[0]
+    from_base = fit(problem, [spec], [{name: problem.base[name]}]).values[name]
+    assert abs(from_base / truth[name] - 1) > 0.05
+    start = zoomed_start(problem, name, *spec.physical)
+    assert fit(problem, [spec], [start]).values[name] == pytest.approx(truth[name], rel=1e-3)

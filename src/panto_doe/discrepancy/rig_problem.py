@@ -272,10 +272,12 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
 ZOOM_LEVELS, ZOOM_POINTS = 3, 12
 #: Free-decay effects whose cost has basins narrower than their starts' spacing, each
 #: started from :func:`zoomed_start` over its physical range and fixed starts: friction
-#: (the reversals before sticking) and stiffness (the phase a frequency error piles up
-#: over the record's cycles: on record 8201 of scripts/interval_coverage.py the fit from
-#: the base value and the fingerprint ended at K = 1119 N/m for 1219, from the zoom at 1219.3).
-ZOOMED_EFFECTS = ("friction", "stiffness")
+#: (the reversals before sticking), stiffness (the phase a frequency error piles up over
+#: the record's cycles) and preload (it moves the equilibrium against the end stop, and
+#: with it the frequency). Records of scripts/interval_coverage.py: 8201, from the base
+#: value and the fingerprint K = 1119 N/m for 1219, from the zoom 1219.3; 8301, P = 12.37 N
+#: for 13.66, from the zoom 13.663.
+ZOOMED_EFFECTS = ("friction", "stiffness", "preload")
 
 
 def zoomed_start(problem: Problem, name: str, low: float, high: float) -> dict[str, float]:
