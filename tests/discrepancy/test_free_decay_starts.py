@@ -38,15 +38,19 @@ def test_zoomed_friction_start_reaches_the_basin_the_fixed_starts_miss(tmp_path)
 @pytest.mark.slow
 @pytest.mark.parametrize(
     ("hidden", "seed", "name"),
-    [("stiffness", 8201, "stiffness_N_per_m"), ("preload", 8301, "preload_N")],
+    [
+        ("stiffness", 8201, "stiffness_N_per_m"),
+        ("preload", 8301, "preload_N"),
+        ("progressive_stiffness", 8503, "progressive_stiffness_N_per_m3"),
+    ],
 )
-def test_zoomed_start_reaches_the_stiffness_and_preload_basins(
+def test_zoomed_start_reaches_the_basins_of_the_frequency_effects(
     tmp_path, hidden, seed, name
 ) -> None:
-    """Records 8201 (K 1219 N/m) and 8301 (P 13.66 N): the descent from the base model's
-    value ends in another minimum (K 1119, P 12.37 in the search), the one from the zoom
-    over the effect's physical range within 0.1 % (the intervals' half-widths are ≤ 0.02 %
-    on these records, so 0.1 % is inside the basin and outside the other minimum)."""
+    """Records 8201 (K 1219 N/m), 8301 (P 13.66 N) and 8503 (k3 2.134e5 N/m³): the descent
+    from the base model's value ends in another minimum (the search's K 1119, P 12.37,
+    k3 1.88e5), the one from the zoom over the effect's physical range within 0.1 % (the
+    intervals' half-widths are ≤ 0.1 % on these cells, and the other minima 5–12 % off)."""
     path, truth = free_decay_record(
         tmp_path, Case("free_decay", hidden, seed), np.random.default_rng(seed)
     )

@@ -273,11 +273,12 @@ ZOOM_LEVELS, ZOOM_POINTS = 3, 12
 #: Free-decay effects whose cost has basins narrower than their starts' spacing, each
 #: started from :func:`zoomed_start` over its physical range and fixed starts: friction
 #: (the reversals before sticking), stiffness (the phase a frequency error piles up over
-#: the record's cycles) and preload (it moves the equilibrium against the end stop, and
-#: with it the frequency). Records of scripts/interval_coverage.py: 8201, from the base
-#: value and the fingerprint K = 1119 N/m for 1219, from the zoom 1219.3; 8301, P = 12.37 N
-#: for 13.66, from the zoom 13.663.
-ZOOMED_EFFECTS = ("friction", "stiffness", "preload")
+#: the record's cycles), preload (it moves the equilibrium against the end stop, and with
+#: it the frequency) and progressive stiffness (a frequency that changes with the
+#: amplitude). Records of scripts/interval_coverage.py, the search's fit against the
+#: zoom's: 8201 K = 1119 against 1219.3 N/m (true 1219.3); 8301 P = 12.37 against 13.663 N
+#: (13.663); 8503 k3 = 1.881e5 against 2.1348e5 N/m³ (2.1343e5).
+ZOOMED_EFFECTS = ("friction", "stiffness", "preload", "progressive_stiffness")
 
 
 def zoomed_start(problem: Problem, name: str, low: float, high: float) -> dict[str, float]:
