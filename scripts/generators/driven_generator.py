@@ -7,7 +7,9 @@ Coulomb friction, and integrated by scipy's ``solve_ivp`` (DOP853) phase by phas
 - slipping: ``m ẍ = u(t) − f_e(x) − C ẋ − c2 ẋ|ẋ| − F s``, s = ±1 fixed, until ẋ = 0;
 - at ẋ = 0: the mass sticks when |u − f_e(x)| ≤ F (then x stays and the friction force
   balances the load) until |u(t) − f_e(x)| exceeds F, found by a root of the smooth input;
-  otherwise it slips on in the direction of u − f_e(x),
+  otherwise it slips on in the direction of u − f_e(x) (a slip shorter than the solver's
+  first step, whose stop event would fire at the phase's own start, is redone with a
+  first step that stays on the slip's side of ẋ = 0: :func:`_first_steps`),
 
 ``f_e(x) = P + K x + K_B max(x − S, 0) + k3 x³`` (K_B adds to K beyond S). The force u(t) is
 a random-phase multisine; sensors add white noise and a bias (and drift) within given bounds.
