@@ -35,15 +35,16 @@ def test_zoomed_friction_start_reaches_the_basin_the_fixed_starts_miss(tmp_path)
     assert fitted == pytest.approx(true, rel=0.01)
 
 
+#: (hidden effect, record, its parameter) of scripts/interval_coverage.py's free decays
+RECORDS = [
+    ("stiffness", 8201, "stiffness_N_per_m"),
+    ("preload", 8301, "preload_N"),
+    ("progressive_stiffness", 8503, "progressive_stiffness_N_per_m3"),
+]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    ("hidden", "seed", "name"),
-    [
-        ("stiffness", 8201, "stiffness_N_per_m"),
-        ("preload", 8301, "preload_N"),
-        ("progressive_stiffness", 8503, "progressive_stiffness_N_per_m3"),
-    ],
-)
+@pytest.mark.parametrize(("hidden", "seed", "name"), RECORDS)
 def test_zoomed_start_reaches_the_basins_of_the_frequency_effects(
     tmp_path, hidden, seed, name
 ) -> None:
