@@ -8,13 +8,13 @@ import numpy as np
 from scipy.signal import savgol_coeffs, savgol_filter
 
 from panto_doe.discrepancy import rig_fast
-from panto_doe.discrepancy.effects import force_terms
+from panto_doe.discrepancy.effects import Effect, force_terms
 from panto_doe.discrepancy.experiment import Experiment
 from panto_doe.discrepancy.fingerprints import (
     force_displacement_fingerprint,
     free_decay_fingerprint,
 )
-from panto_doe.discrepancy.fitting import Problem, noise_std
+from panto_doe.discrepancy.fitting import Problem, evaluate, noise_std
 from panto_doe.model.forces import NUMPY_MATH, suspension_force
 from panto_doe.model.rig import RigConditions
 from panto_doe.model.suspension import HeadSuspension
@@ -157,10 +157,27 @@ def creep_vreg(sigma: float, duration_s: float) -> float:
     """Friction regularisation velocity for fitting a free decay [m/s].
 
     A tanh law lets a "stuck" mass creep at up to ≈ v_reg; other tools may model exact
-    stiction. Creep over the record must stay below the noise: v_reg = σ̂ / T, at most the
-    rig default 10⁻⁴ m/s and at least 10⁻⁶ m/s (the implicit integrator takes any value).
-    """
-    return float(np.clip(sigma / max(duration_s, 1e-9), 1e-6, 1e-4))
+    stiction. Creep over the record stays below the step rule's share of the noise, σ̂/20
+    (:data:`STEP_ERROR_SHARE`): v_reg = σ̂ / (20 T), at most the rig default 10⁻⁴ m/s and
+    at least 10⁻⁸ m/s (the implicit integrator takes any value). At σ̂ / T a decay that
+    sticks near its equilibrium for 2 s left 0.48 σ̂ RMS against exact sticking
+    (noise-free; tests/discrepancy/test_rig_agreement.py), at σ̂ / (20 T) 0.03 σ̂."""
+    return float(np.clip(STEP_ERROR_SHARE * sigma / max(duration_s, 1e-9), 1e-8, 1e-4))
+
+
+def kink_smoothing_m(sigma: float) -> float:
+    """End-stop smoothing for fitting a free decay [m].
+
+    The rig's end stop is a sharp kink; the law rounds it over ±e, which moves the
+    compression by up to ≈ e/4 where the motion lingers near the kink (a decaying motion
+    whose equilibrium lies near S ends there). That error stays below the step rule's share
+    of the noise, σ̂/20 (:data:`STEP_ERROR_SHARE`): e = σ̂/5, at most the rig default
+    2·10⁻⁵ m and at least 5·10⁻⁷ m (the elastic table's spacing follows e,
+    :mod:`panto_doe.discrepancy.rig_fast`). At the default, a record of noise 6 µm whose
+    equilibrium is 0.04 mm past S fitted K_B +0.94 % off (noise-free, 3.3 σ̂ RMS residual),
+    at 1 µm +0.007 % (0.006 σ̂)."""
+    default = HeadSuspension.__dataclass_fields__["end_stop_smoothing_m"].default
+    return float(np.clip(4.0 * STEP_ERROR_SHARE * sigma, 5e-7, default))
 
 
 def predict_rig(
@@ -201,6 +218,8 @@ def rig_problem(exp: Experiment) -> Problem:
         if "friction_regularisation_velocity_m_per_s" not in exp.suspension_given:
             vreg = creep_vreg(sigma_y, float(np.ptp(t)))
             susp = susp.with_values({"friction_regularisation_velocity_m_per_s": vreg})
+        if "end_stop_smoothing_m" not in exp.suspension_given:
+            susp = susp.with_values({"end_stop_smoothing_m": kink_smoothing_m(sigma_y)})
     else:
         y = table["force_N"].to_numpy()
         motion = imposed_motion(t, table["displacement_m"].to_numpy())
@@ -249,6 +268,40 @@ def rig_fingerprint(exp: Experiment, problem: Problem) -> dict[str, float]:
     return force_displacement_fingerprint(z, v, problem.y)
 
 
+#: Levels and points of a start's zoom (:func:`zoomed_start`).
+ZOOM_LEVELS, ZOOM_POINTS = 3, 12
+#: Free-decay effects whose cost has basins narrower than their starts' spacing, each
+#: started from :func:`zoomed_start` over its physical range and fixed starts: friction
+#: (the reversals before sticking), stiffness (the phase a frequency error piles up over
+#: the record's cycles), preload (it moves the equilibrium against the end stop, and with
+#: it the frequency) and progressive stiffness (a frequency that changes with the
+#: amplitude). Records of scripts/interval_coverage.py, the search's fit against the
+#: zoom's: 8201 K = 1119 against 1219.3 N/m (true 1219.3); 8301 P = 12.37 against 13.663 N
+#: (13.663); 8503 k3 = 1.881e5 against 2.1348e5 N/m³ (2.1343e5).
+ZOOMED_EFFECTS = ("friction", "stiffness", "preload", "progressive_stiffness")
+
+
+def zoomed_start(problem: Problem, name: str, low: float, high: float) -> dict[str, float]:
+    """The best value of one parameter on a log grid that zooms in on its best point.
+
+    A free decay that sticks has a cost with many local minima in the friction force:
+    the number of reversals before the mass sticks, and with it the rest position, jumps
+    with F, leaving basins a few per cent wide (±3 % about the true value on the noisy
+    record 8005 of scripts/interval_coverage.py) — narrower than the effect's fixed starts
+    (ratio 1.7), so a descent from the best of those ended in a neighbouring minimum on two
+    records in seven. Each level evaluates :data:`ZOOM_POINTS` values log-spaced between
+    the previous best's neighbours (ratios 1.7, 1.1, 1.02 after three levels, one cheap
+    evaluation each: the problem's coarse prediction when it has one)."""
+    cheap = problem.coarse or problem
+    mask = np.ones(problem.y.size, bool)
+    for _ in range(ZOOM_LEVELS):
+        grid = np.geomspace(low, high, ZOOM_POINTS)
+        cost = [evaluate(cheap, {name: float(v)}, 1, mask).rss for v in grid]
+        best = int(np.argmin(cost))
+        low, high = grid[max(best - 1, 0)], grid[min(best + 1, grid.size - 1)]
+    return {name: float(grid[best])}
+
+
 def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     """Start values per effect informed by the fingerprint (the effects' own fixed starts
     across the range, :attr:`Effect.seeds`, are added by the search).
@@ -259,6 +312,8 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
     half-gap between branches is F, the low slope K, the intercept P, the kink S and the
     high slope K_B. End stops start on a grid of six S between the equilibrium (or 10 % of
     the travel) and the largest compression, each with K_B = 3 K and 8 K (local minima).
+    A free decay's :data:`ZOOMED_EFFECTS` also start from :func:`zoomed_start` (computed
+    once, when the search first asks).
     """
     base = problem.base
     m, load = exp.rig.mass_kg, exp.rig.static_load_N
@@ -303,4 +358,15 @@ def rig_seeds(exp: Experiment, problem: Problem, fp: dict[str, float]):
                     "end_stop_stiffness_N_per_m": max(fp["slope_high_N_per_m"], k),
                 }
             )
-    return lambda eff: seeds.get(eff.name, [])
+    zoomed: dict[str, dict[str, float]] = {}  # once per record and effect
+
+    def seeds_of(eff: Effect) -> list[dict[str, float]]:
+        if exp.kind != "free_decay" or eff.name not in ZOOMED_EFFECTS:
+            return list(seeds.get(eff.name, []))
+        if eff.name not in zoomed:
+            (spec,) = eff.params
+            span = [*spec.physical, *(seed[spec.name] for seed in eff.seeds)]
+            zoomed[eff.name] = zoomed_start(problem, spec.name, min(span), max(span))
+        return [*seeds.get(eff.name, []), zoomed[eff.name]]
+
+    return seeds_of
