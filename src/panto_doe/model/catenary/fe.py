@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING, Any
 
@@ -107,6 +107,24 @@ class FECatenary:
     contact_stiffness_N_per_m: float = positive()
     contact_smoothing_m: float = positive()
     element_length_m: float = positive()
+
+
+#: The fields of :class:`FECatenary` the static design, M and K (:func:`static_design`,
+#: :func:`taut_stiffness`) do not depend on: the damping, the contact law and the stagger (a
+#: lateral position).
+OUTSIDE_DESIGN = (
+    "stagger_m",
+    "rayleigh_mass_coefficient_per_s",
+    "rayleigh_stiffness_coefficient_s",
+    "contact_stiffness_N_per_m",
+    "contact_smoothing_m",
+)
+
+
+def design_key(cp: FECatenary) -> FECatenary:
+    """``cp`` with the fields of :data:`OUTSIDE_DESIGN` set to 0: equal for two blocks
+    exactly when their static design, M and K are (the key of what those determine)."""
+    return replace(cp, **dict.fromkeys(OUTSIDE_DESIGN, 0.0))
 
 
 @dataclass(frozen=True)

@@ -129,19 +129,20 @@ def band_hz(lowpass_hz: float, output_period_s: float) -> float:
 
 
 @lru_cache(maxsize=2)
-def _taut_line(cp: fe.FECatenary, n_spans: int) -> tuple[Any, ...]:
+def _taut_line(key: fe.FECatenary, n_spans: int) -> tuple[Any, ...]:
     """Static design, free-coordinate K and M of the taut line, the free coordinates'
-    positions, and every mode (ω², M-normalised shapes): solved once per line, whatever the
-    cut-off (scipy's dense symmetric eigensolver)."""
+    positions, and every mode (ω², M-normalised shapes): solved once per static design
+    (``key``: :func:`.fe.design_key`), whatever the cut-off, the damping or the contact law
+    (scipy's dense symmetric eigensolver)."""
     # deferred: scipy.linalg costs import time a run on another kind need not pay
     import scipy.linalg as sla
 
-    design = fe.static_design(cp, n_spans)
+    design = fe.static_design(key, n_spans)
     m = design.mesh
     free = fe.free_coordinates(m)
     position = np.full(m.n_coordinates, -1)
     position[free] = np.arange(len(free))
-    K = fe.taut_stiffness(cp, m, design.matrices.K)[free][:, free]
+    K = fe.taut_stiffness(key, m, design.matrices.K)[free][:, free]
     M = design.matrices.M[free][:, free]
     w2, shapes = sla.eigh(K.toarray(), M.toarray())
     return design, K, M, position, w2, shapes
@@ -193,18 +194,33 @@ def residual_flexibility(
     return residual[index[:, :, None], index[:, None, :]]
 
 
-@lru_cache(maxsize=4)
 def modal_line(cp: fe.FECatenary, n_spans: int, top_hz: float) -> ModalLine:
-    """Static design, modes up to ``top_hz`` and dropper shapes of an ``n_spans`` line."""
-    design, K, M, position, w2, every_mode = _taut_line(cp, n_spans)
+    """Static design, modes up to ``top_hz`` and dropper shapes of an ``n_spans`` line.
+
+    Every mode when the kept modes and the droppers' static shapes together are as many as
+    the line's free coordinates: the Ritz basis then spans them all, and its modes are the
+    line's. Solved once per static design and number of kept modes (:func:`_reduced_line`).
+    """
+    key = fe.design_key(cp)
+    w2 = _taut_line(key, n_spans)[4]
+    n_kept = int(np.count_nonzero(w2 <= (2.0 * math.pi * top_hz) ** 2))
+    if n_kept + len(_taut_line(key, n_spans)[0].dropper_nodes) >= len(w2):
+        n_kept = len(w2)
+    return _reduced_line(key, n_spans, n_kept)
+
+
+@lru_cache(maxsize=4)
+def _reduced_line(key: fe.FECatenary, n_spans: int, n_kept: int) -> ModalLine:
+    """:func:`modal_line` of the static design ``key`` (:func:`.fe.design_key`) with its
+    ``n_kept`` lowest modes (every mode when ``n_kept`` is their number)."""
+    design, K, M, position, w2, every_mode = _taut_line(key, n_spans)
     m = design.mesh
     nodes = 4 * design.dropper_nodes
-    kept = w2 <= (2.0 * math.pi * top_hz) ** 2
-    if kept.all():  # every mode: the basis is complete, the dropper shapes are in it
+    if n_kept == len(w2):  # every mode: the basis is complete, the dropper shapes are in it
         omega, modes = np.sqrt(w2), every_mode
     else:
         omega, modes = _with_dropper_shapes(
-            K, M, every_mode[:, kept], position[nodes + fe.CW_W], position[nodes + fe.MW_W]
+            K, M, every_mode[:, :n_kept], position[nodes + fe.CW_W], position[nodes + fe.MW_W]
         )
     shapes = np.zeros((m.n_coordinates, len(omega)))
     shapes[position >= 0] = modes
