@@ -3,10 +3,10 @@
 The same line, inputs and static design as :mod:`.fe` (the block's fields are those of
 ``model: fe``), held in the modes of its linear form: wires, steady arms, messenger supports
 and every dropper as a linear spring, anchors pinned. The modes (mass-normalised) are computed
-once per line with scipy (dense symmetric eigensolver); every mode up to :func:`cutoff_hz`
-(:func:`wake_cutoff_hz` with a trailing pantograph) is kept, with each dropper's static shape
-added (Rayleigh–Ritz); the coordinates η are the modal amplitudes of the motion about the
-static design, so the design is the equilibrium at η = 0.
+once per static design with scipy (dense symmetric eigensolver); every mode up to
+:func:`cutoff_hz` (:func:`wake_cutoff_hz` with a trailing pantograph) is kept, with each
+dropper's static shape added (Rayleigh–Ritz); the coordinates η are the modal amplitudes of
+the motion about the static design, so the design is the equilibrium at η = 0.
 
 The modes stay outside Exudyn (:class:`_ModalStepper`, kernel :mod:`.modal_steps`): each is
 advanced exactly over a solver step for a generalised force linear over the step
@@ -198,15 +198,22 @@ def modal_line(cp: fe.FECatenary, n_spans: int, top_hz: float) -> ModalLine:
     """Static design, modes up to ``top_hz`` and dropper shapes of an ``n_spans`` line.
 
     Every mode when the kept modes and the droppers' static shapes together are as many as
-    the line's free coordinates: the Ritz basis then spans them all, and its modes are the
-    line's. Solved once per static design and number of kept modes (:func:`_reduced_line`).
+    the line's free coordinates (:func:`kept_modes`): the Ritz basis then spans them all,
+    and its modes are the line's. Solved once per static design (:func:`.fe.design_key`: a
+    change of the damping or the contact law re-solves nothing) and number of kept modes.
+    The caches hold the last two static designs and four reduced lines: each is two dense
+    arrays of coordinates × modes (9 MB each on four spans of the EN 50318 line).
     """
     key = fe.design_key(cp)
-    w2 = _taut_line(key, n_spans)[4]
+    design, *_, w2, _ = _taut_line(key, n_spans)
+    return _reduced_line(key, n_spans, kept_modes(w2, top_hz, len(design.dropper_nodes)))
+
+
+def kept_modes(w2: np.ndarray, top_hz: float, n_droppers: int) -> int:
+    """How many of the modes (ω², ascending) :func:`modal_line` keeps: those up to
+    ``top_hz``, or all of them when those and the ``n_droppers`` static shapes are as many."""
     n_kept = int(np.count_nonzero(w2 <= (2.0 * math.pi * top_hz) ** 2))
-    if n_kept + len(_taut_line(key, n_spans)[0].dropper_nodes) >= len(w2):
-        n_kept = len(w2)
-    return _reduced_line(key, n_spans, n_kept)
+    return len(w2) if n_kept + n_droppers >= len(w2) else n_kept
 
 
 @lru_cache(maxsize=4)
