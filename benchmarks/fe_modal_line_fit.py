@@ -12,7 +12,8 @@ its mass and its tension (contact wire) — with the modes solved
 - after: once per static design (``fe.design_key``) and number of kept modes, every mode
   without the Ritz step when the kept modes and the dropper shapes span the line.
 
-Each repeat moves the parameter to a value no run has had; medians over the repeats, their
+Each evaluation starts as in a fit, the base line's modes solved and cached, nothing else;
+each repeat moves the parameter to a value no run has had; medians over the repeats, their
 ratio, and the largest difference of the contact forces between the two (the same value).
 Beside it, the pieces of a new static design: the eigen-solution, the Ritz step, the step
 coefficients. One BLAS thread (``sandbox.SINGLE_THREADED_BLAS``), as the score tables run.
@@ -74,20 +75,31 @@ def solved(how: str) -> Iterator[None]:
         yield
 
 
+def _conditions(speed_kmh: float) -> RunConditions:
+    return RunConditions(
+        speed_kmh=speed_kmh,
+        n_spans=FE_LINE_REDUCED.analysed_spans,
+        eval_spans=(1, 3),
+        output_period_s=OUTPUT_PERIOD_S,
+        lowpass_hz=0.0,
+    )
+
+
 def evaluation(values: dict[str, float]) -> tuple[float, np.ndarray]:
-    """CPU seconds of one evaluation (a run per speed) and its contact forces."""
-    params = load_parameter_set(FE_LINE_REDUCED.analysed_with).with_overrides(values)
+    """CPU seconds of one evaluation (a run per speed) and its contact forces, from the
+    state of a fit: the caches holding the base line's modes alone."""
+    base = load_parameter_set(FE_LINE_REDUCED.analysed_with)
+    fe_modal._taut_line.cache_clear()
+    fe_modal._reduced_line.cache_clear()
+    band = fe_modal.band_hz(0.0, OUTPUT_PERIOD_S)
+    for speed in LINE_SPEEDS_KMH:
+        top = fe_modal.cutoff_hz(base.catenary, speed / 3.6, band)
+        fe_modal.modal_line(base.catenary, FE_LINE_REDUCED.analysed_spans, top)
+    params = base.with_overrides(values)
     forces = []
     c0 = time.process_time()
     for speed in LINE_SPEEDS_KMH:
-        rc = RunConditions(
-            speed_kmh=speed,
-            n_spans=FE_LINE_REDUCED.analysed_spans,
-            eval_spans=(1, 3),
-            output_period_s=OUTPUT_PERIOD_S,
-            lowpass_hz=0.0,
-        )
-        columns = simulate(params, rc).columns
+        columns = simulate(params, _conditions(speed)).columns
         forces += [columns[f"contact_force_{s}_N"] for s in STRIPS]
     return time.process_time() - c0, np.concatenate(forces)
 
