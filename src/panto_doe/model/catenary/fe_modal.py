@@ -3,10 +3,10 @@
 The same line, inputs and static design as :mod:`.fe` (the block's fields are those of
 ``model: fe``), held in the modes of its linear form: wires, steady arms, messenger supports
 and every dropper as a linear spring, anchors pinned. The modes (mass-normalised) are computed
-once per line with scipy (dense symmetric eigensolver); every mode up to :func:`cutoff_hz`
-(:func:`wake_cutoff_hz` with a trailing pantograph) is kept, with each dropper's static shape
-added (Rayleigh–Ritz); the coordinates η are the modal amplitudes of the motion about the
-static design, so the design is the equilibrium at η = 0.
+once per static design with scipy (dense symmetric eigensolver); every mode up to
+:func:`cutoff_hz` (:func:`wake_cutoff_hz` with a trailing pantograph) is kept, with each
+dropper's static shape added (Rayleigh–Ritz); the coordinates η are the modal amplitudes of
+the motion about the static design, so the design is the equilibrium at η = 0.
 
 The modes stay outside Exudyn (:class:`_ModalStepper`, kernel :mod:`.modal_steps`): each is
 advanced exactly over a solver step for a generalised force linear over the step
@@ -129,19 +129,20 @@ def band_hz(lowpass_hz: float, output_period_s: float) -> float:
 
 
 @lru_cache(maxsize=2)
-def _taut_line(cp: fe.FECatenary, n_spans: int) -> tuple[Any, ...]:
+def _taut_line(key: fe.FECatenary, n_spans: int) -> tuple[Any, ...]:
     """Static design, free-coordinate K and M of the taut line, the free coordinates'
-    positions, and every mode (ω², M-normalised shapes): solved once per line, whatever the
-    cut-off (scipy's dense symmetric eigensolver)."""
+    positions, and every mode (ω², M-normalised shapes): solved once per static design
+    (``key``: :func:`.fe.design_key`), whatever the cut-off, the damping or the contact law
+    (scipy's dense symmetric eigensolver)."""
     # deferred: scipy.linalg costs import time a run on another kind need not pay
     import scipy.linalg as sla
 
-    design = fe.static_design(cp, n_spans)
+    design = fe.static_design(key, n_spans)
     m = design.mesh
     free = fe.free_coordinates(m)
     position = np.full(m.n_coordinates, -1)
     position[free] = np.arange(len(free))
-    K = fe.taut_stiffness(cp, m, design.matrices.K)[free][:, free]
+    K = fe.taut_stiffness(key, m, design.matrices.K)[free][:, free]
     M = design.matrices.M[free][:, free]
     w2, shapes = sla.eigh(K.toarray(), M.toarray())
     return design, K, M, position, w2, shapes
@@ -193,18 +194,40 @@ def residual_flexibility(
     return residual[index[:, :, None], index[:, None, :]]
 
 
-@lru_cache(maxsize=4)
 def modal_line(cp: fe.FECatenary, n_spans: int, top_hz: float) -> ModalLine:
-    """Static design, modes up to ``top_hz`` and dropper shapes of an ``n_spans`` line."""
-    design, K, M, position, w2, every_mode = _taut_line(cp, n_spans)
+    """Static design, modes up to ``top_hz`` and dropper shapes of an ``n_spans`` line.
+
+    Every mode when the kept modes and the droppers' static shapes together are as many as
+    the line's free coordinates (:func:`kept_modes`): the Ritz basis then spans them all,
+    and its modes are the line's. Solved once per static design (:func:`.fe.design_key`: a
+    change of the damping or the contact law re-solves nothing) and number of kept modes.
+    The caches hold the last two static designs and four reduced lines: each is two dense
+    arrays of coordinates × modes (9 MB each on four spans of the EN 50318 line).
+    """
+    key = fe.design_key(cp)
+    design, *_, w2, _ = _taut_line(key, n_spans)
+    return _reduced_line(key, n_spans, kept_modes(w2, top_hz, len(design.dropper_nodes)))
+
+
+def kept_modes(w2: np.ndarray, top_hz: float, n_droppers: int) -> int:
+    """How many of the modes (ω², ascending) :func:`modal_line` keeps: those up to
+    ``top_hz``, or all of them when those and the ``n_droppers`` static shapes are as many."""
+    n_kept = int(np.count_nonzero(w2 <= (2.0 * math.pi * top_hz) ** 2))
+    return len(w2) if n_kept + n_droppers >= len(w2) else n_kept
+
+
+@lru_cache(maxsize=4)
+def _reduced_line(key: fe.FECatenary, n_spans: int, n_kept: int) -> ModalLine:
+    """:func:`modal_line` of the static design ``key`` (:func:`.fe.design_key`) with its
+    ``n_kept`` lowest modes (every mode when ``n_kept`` is their number)."""
+    design, K, M, position, w2, every_mode = _taut_line(key, n_spans)
     m = design.mesh
     nodes = 4 * design.dropper_nodes
-    kept = w2 <= (2.0 * math.pi * top_hz) ** 2
-    if kept.all():  # every mode: the basis is complete, the dropper shapes are in it
+    if n_kept == len(w2):  # every mode: the basis is complete, the dropper shapes are in it
         omega, modes = np.sqrt(w2), every_mode
     else:
         omega, modes = _with_dropper_shapes(
-            K, M, every_mode[:, kept], position[nodes + fe.CW_W], position[nodes + fe.MW_W]
+            K, M, every_mode[:, :n_kept], position[nodes + fe.CW_W], position[nodes + fe.MW_W]
         )
     shapes = np.zeros((m.n_coordinates, len(omega)))
     shapes[position >= 0] = modes
