@@ -4,7 +4,9 @@ tests/cli/test_step_warning.py)."""
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 import yaml
@@ -14,6 +16,8 @@ from panto_doe.model import time_steps as steps
 from panto_doe.model.simulate import compute_metrics
 from panto_doe.study.binding import base_run
 from panto_doe.study.loading import load_study
+from panto_doe.study.lock import statistics_band, step_warning
+from panto_doe.study.schema import RunSpec
 
 ROOT = Path(__file__).parents[2]
 STEP_FILE = ROOT / "data" / steps.STEP_FILE
@@ -74,3 +78,48 @@ def test_a_changed_step_file_changes_the_default_step(monkeypatch: pytest.Monkey
 def test_a_higher_corner_than_20_hz_is_held_to_the_unfiltered_step() -> None:
     assert steps.band_of(20.0) == "filtered" and steps.band_of(10.0) == "filtered"
     assert steps.band_of(0.0) == "raw" and steps.band_of(50.0) == "raw"
+
+
+class _Built(Exception):
+    """Raised by the stand-in catenary ``add``: carries the conditions the model was built on."""
+
+
+def _conditions_built(
+    monkeypatch: pytest.MonkeyPatch, kind_name: str, run: RunConditions
+) -> RunConditions:
+    """The resolved conditions build_model hands the catenary (its line is not built)."""
+    from panto_doe.model import assembly
+
+    def capture(b, params, contacts):
+        raise _Built(b.run)
+
+    kind = dataclasses.replace(assembly.CATENARY_KINDS[kind_name], add=capture)
+    monkeypatch.setitem(assembly.CATENARY_KINDS, kind_name, kind)
+    parameters = load_parameter_set("en50318_2002_reference").with_catenary_kind(kind_name)
+    with pytest.raises(_Built) as built:
+        assembly.build_model(parameters, run)
+    return built.value.args[0]
+
+
+def test_a_trailing_pantograph_on_the_reduced_line_takes_the_unfiltered_step(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # with a trailing pantograph the reduced line keeps the modes of its wake cut-off
+    # (fe_modal.wake_cutoff_hz: at 300 km/h every mode), a band the filtered row was not
+    # verified for: the default step is the unfiltered row's, on the line built and in the
+    # study's lock; without one, and on the full line, the band read decides
+    double = RunConditions(speed_kmh=300.0, trailing_pantographs_m=[200.0])
+    single = RunConditions(speed_kmh=300.0)
+    raw, filtered = steps.verified_step_s("fe_modal", 0.0), steps.verified_step_s("fe_modal", 20.0)
+    assert raw < filtered  # the two rows differ, so the test tells them apart
+    assert _conditions_built(monkeypatch, "fe_modal", double).time_step_s == raw
+    assert _conditions_built(monkeypatch, "fe_modal", single).time_step_s == filtered
+    fe_step = steps.verified_step_s("fe", 20.0)
+    assert _conditions_built(monkeypatch, "fe", double).time_step_s == fe_step
+    study = SimpleNamespace(run=RunSpec(trailing_pantographs_m=[200.0]))
+    band = statistics_band(SimpleNamespace(study=study), "fe_modal")
+    assert band["verified_time_step_s"] == band["time_step_s"] == raw
+    assert band["band"] == "contact force 0–20 Hz"  # what the statistics read is unchanged
+    coarse = RunSpec(trailing_pantographs_m=[200.0], time_step_s=filtered)
+    warning = step_warning(SimpleNamespace(study=SimpleNamespace(run=coarse)), "fe_modal")
+    assert warning is not None and f"{raw:g} s verified" in warning

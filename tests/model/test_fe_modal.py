@@ -195,11 +195,14 @@ _RUNS: dict[tuple[str, float], tuple[dict, np.ndarray]] = {}
 
 
 def _run(
-    params, speed_kmh: float, trailing_m: tuple[float, ...] = (), step_band_hz: float = BAND_HZ
+    params,
+    speed_kmh: float,
+    trailing_m: tuple[float, ...] = (),
+    step_band_hz: float | None = BAND_HZ,
 ) -> RunConditions:
     """The EN 50318 reference run (10 spans, 0-20 Hz) at the line's own step verified for
-    ``step_band_hz``."""
-    step = verified_step_s(params.catenary_kind, step_band_hz)
+    ``step_band_hz`` (None: the model's default step)."""
+    step = None if step_band_hz is None else verified_step_s(params.catenary_kind, step_band_hz)
     return RunConditions.from_dict(
         {"speed_kmh": speed_kmh, "n_spans": 10, "time_step_s": step, "lowpass_hz": BAND_HZ,
          "time_limit_s": WALL_LIMIT_S, "trailing_pantographs_m": list(trailing_m)}
@@ -251,11 +254,13 @@ def test_double_pantograph_agrees_with_the_full_line():
     # (two pantographs of one train; the trailing one meets the line the leading one left
     # oscillating): each contact point's statistics. The reduced line keeps the modes up to
     # the wake cut-off (fe_modal.wake_cutoff_hz: 583 Hz, 2 600 of the 2 640; with the dropper
-    # shapes the whole space), so it runs at the step verified for every mode (the
-    # unfiltered row); the leading one's force matters up to 20 (c + v)/(c - v) = 107 Hz,
-    # which the band's step (1e-3 s) resolves in 9 steps a period
+    # shapes the whole space), so its default step is the one verified for every mode (the
+    # unfiltered row, fe_modal.step_band_hz); the leading one's force matters up to
+    # 20 (c + v)/(c - v) = 107 Hz, whose actual minimum the band's step (1e-3 s) misses by 1.3 %
     full = simulate(PARAMS, _run(PARAMS, 300.0, (200.0,))).metrics
-    reduced = simulate(MODAL, _run(MODAL, 300.0, (200.0,), step_band_hz=0.0)).metrics
+    reduced_run = simulate(MODAL, _run(MODAL, 300.0, (200.0,), step_band_hz=None))
+    assert reduced_run.run.time_step_s == verified_step_s(MODAL.catenary_kind, 0.0)
+    reduced = reduced_run.metrics
     results = [full, reduced]
     names = [k for k in results[0] if k not in ("total",) and isinstance(results[0][k], dict)]
     assert len(names) == 2

@@ -133,8 +133,9 @@ def build_model(
         Parameter set (see :mod:`panto_doe.model.parameters`).
     run : RunConditions
         Speed, configuration (``full``/``reduced``), solver settings; a run without a step
-        takes the one verified for the catenary kind and its band
-        (:meth:`RunConditions.resolved`), and the model keeps the resolved conditions.
+        takes the one verified for the catenary kind and the band its line carries
+        (:meth:`RunConditions.resolved`, ``CatenaryKind.step_band_hz``), and the model keeps
+        the resolved conditions.
     force_backend : {"symbolic", "python", "linear"}, optional
         Overrides ``run.force_backend``.
 
@@ -146,13 +147,13 @@ def build_model(
     backend = force_backend or run.force_backend
     if backend not in FORCE_BACKENDS:
         raise ValueError(f"unknown force backend {backend!r}")
-    run = run.resolved(parameters.catenary_kind)
+    kind = CATENARY_KINDS[parameters.catenary_kind]
+    run = run.resolved(kind.name, kind.step_band_hz(run.lowpass_hz, run.trailing_pantographs_m))
     b = Builder(run, backend)
     offsets = (0.0, *(-float(d) for d in run.trailing_pantographs_m))
     pantograph = PANTOGRAPH_KINDS[parameters.pantograph_kind]
     groups = {name: parameters.groups[name] for name in pantograph.groups}
     contacts, columns = pantograph.add(b, groups, offsets)
-    kind = CATENARY_KINDS[parameters.catenary_kind]
     behind = max(0.0, *(-c.x0_m for c in contacts))
     start = kind.start_position_m(parameters.catenary, behind)
     contacts = _shift(contacts, start)

@@ -52,6 +52,11 @@ class ContactPoint:
 ColumnReader = Callable[[Callable[[str], Any]], dict[str, Any]]
 
 
+def band_read(lowpass_hz: float, trailing_pantographs_m: tuple[float, ...]) -> float:
+    """A line that carries the band the run reads: its step is verified for that band."""
+    return lowpass_hz
+
+
 @dataclass(frozen=True)
 class CatenaryKind:
     """What a catenary kind declares (one instance per kind module, named ``KIND``).
@@ -75,6 +80,10 @@ class CatenaryKind:
     tail_after_window_m : callable
         ``tail_after_window_m(params)``: how far past the evaluation window the last contact
         point must run for the kind's own window metrics (0: none read after the window).
+    step_band_hz : callable
+        ``step_band_hz(lowpass_hz, trailing_pantographs_m)``: the band [Hz] whose verified
+        step a run on the line takes by default (:mod:`panto_doe.model.time_steps`; 0: the
+        unfiltered row); the band read (:func:`band_read`) unless the line carries more.
     """
 
     name: str
@@ -84,6 +93,7 @@ class CatenaryKind:
     travel_m: Callable[[Any, int, float], float]
     add: Callable[[Any, Any, list[ContactPoint]], ColumnReader]
     tail_after_window_m: Callable[[Any], float]
+    step_band_hz: Callable[[float, tuple[float, ...]], float] = band_read
 
 
 @dataclass(frozen=True)

@@ -236,13 +236,15 @@ class RunConditions:
         out["trailing_pantographs_m"] = list(self.trailing_pantographs_m)
         return out
 
-    def resolved(self, catenary_kind: str) -> RunConditions:
+    def resolved(self, catenary_kind: str, step_band_hz: float | None = None) -> RunConditions:
         """These conditions with the step set: the run's, or the one verified for
-        ``catenary_kind`` and the band read
+        ``catenary_kind`` and the band ``step_band_hz`` the line carries (the catenary
+        kind's ``step_band_hz``; None: the band read)
         (:func:`~panto_doe.model.time_steps.verified_step_s`)."""
         if self.time_step_s is not None:
             return self
-        step = verified_step_s(catenary_kind, self.lowpass_hz)
+        band = self.lowpass_hz if step_band_hz is None else step_band_hz
+        step = verified_step_s(catenary_kind, band)
         return dataclasses.replace(self, time_step_s=step)
 
     @property

@@ -58,13 +58,17 @@ def verified_step_s(catenary_kind: str, corner_hz: float) -> float:
 
 
 def coarse_step_message(
-    catenary_kind: str, corner_hz: float, time_step_s: float | None
+    catenary_kind: str,
+    corner_hz: float,
+    time_step_s: float | None,
+    step_band_hz: float | None = None,
 ) -> str | None:
-    """One line when ``time_step_s`` is coarser than the step verified for the band read
-    (None: no step set, the verified one is taken)."""
+    """One line when ``time_step_s`` is coarser than the step verified for the band read, or
+    for ``step_band_hz`` when the line carries more (``CatenaryKind.step_band_hz``; None: no
+    step set, the verified one is taken)."""
     if time_step_s is None:
         return None
-    verified = verified_step_s(catenary_kind, corner_hz)
+    verified = verified_step_s(catenary_kind, corner_hz if step_band_hz is None else step_band_hz)
     if time_step_s <= verified * (1.0 + 1e-9):  # 1e-9: a step read back from text
         return None
     return (

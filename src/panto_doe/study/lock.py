@@ -62,31 +62,42 @@ def _plain(value: Any) -> Any:
     return str(value)
 
 
-def statistics_band(loaded: LoadedStudy, catenary_kind: str) -> dict[str, Any]:
-    """What every run of the study reads: the band in words, its corner [Hz], the solver
-    step [s] and the step verified for the line and that band."""
+def _corner_and_step_band_hz(loaded: LoadedStudy, catenary_kind: str) -> tuple[float, float]:
+    """The band every run reads [Hz] and the band whose verified step its line takes
+    (``CatenaryKind.step_band_hz``)."""
     # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
+    from panto_doe.model.catenary import CATENARY_KINDS
     from panto_doe.model.run import DEFAULT_LOWPASS_HZ
-    from panto_doe.model.time_steps import band_words, verified_step_s
 
     run = loaded.study.run
     corner = DEFAULT_LOWPASS_HZ if run.lowpass_hz is None else float(run.lowpass_hz)
-    verified = verified_step_s(catenary_kind, corner)
+    trailing = tuple(run.trailing_pantographs_m)
+    return corner, CATENARY_KINDS[catenary_kind].step_band_hz(corner, trailing)
+
+
+def statistics_band(loaded: LoadedStudy, catenary_kind: str) -> dict[str, Any]:
+    """What every run of the study reads: the band in words, its corner [Hz], the solver
+    step [s] and the step verified for the line and that band."""
+    from panto_doe.model.time_steps import band_words, verified_step_s  # deferred: as above
+
+    corner, step_band = _corner_and_step_band_hz(loaded, catenary_kind)
+    verified = verified_step_s(catenary_kind, step_band)
+    step = loaded.study.run.time_step_s
     return {
         "band": band_words(corner),
         "lowpass_hz": corner,
-        "time_step_s": verified if run.time_step_s is None else float(run.time_step_s),
+        "time_step_s": verified if step is None else float(step),
         "verified_time_step_s": verified,
     }
 
 
 def step_warning(loaded: LoadedStudy, catenary_kind: str) -> str | None:
     """One line when the study's step is coarser than the one verified for its band."""
-    # deferred: panto_doe.model is slow to import (scipy, the catenary kinds)
-    from panto_doe.model.time_steps import coarse_step_message
+    from panto_doe.model.time_steps import coarse_step_message  # deferred: as above
 
-    band = statistics_band(loaded, catenary_kind)
-    return coarse_step_message(catenary_kind, band["lowpass_hz"], band["time_step_s"])
+    corner, step_band = _corner_and_step_band_hz(loaded, catenary_kind)
+    step = loaded.study.run.time_step_s
+    return coarse_step_message(catenary_kind, corner, step, step_band)
 
 
 def lock_document(loaded: LoadedStudy, table: DesignTable) -> dict[str, Any]:

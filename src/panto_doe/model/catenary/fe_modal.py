@@ -114,6 +114,17 @@ def wake_cutoff_hz(cp: fe.FECatenary, speed_m_per_s: float, band_hz: float) -> f
     return cutoff_hz(cp, speed_m_per_s, band_hz * (c + speed_m_per_s) / (c - speed_m_per_s))
 
 
+def step_band_hz(lowpass_hz: float, trailing_pantographs_m: tuple[float, ...]) -> float:
+    """The band whose verified step a run on the reduced line takes (``CatenaryKind``).
+
+    The band read, as the line keeps the modes of its :func:`cutoff_hz`; with a trailing
+    pantograph 0 (the unfiltered row): its line keeps the modes of :func:`wake_cutoff_hz`, a
+    band (c + v)/(c − v) times the one read at every speed (at 300 km/h 583 Hz, with the
+    dropper shapes the whole space), which the filtered row was not verified for.
+    """
+    return 0.0 if trailing_pantographs_m else lowpass_hz
+
+
 def band_hz(lowpass_hz: float, output_period_s: float) -> float:
     """The band of the contact force a run must carry, for :func:`cutoff_hz`.
 
@@ -432,4 +443,5 @@ KIND = CatenaryKind(
     travel_m=fe.travel_m,
     add=add,
     tail_after_window_m=fe.KIND.tail_after_window_m,
+    step_band_hz=step_band_hz,
 )
