@@ -12,8 +12,8 @@ dissipative part F_d in one of two forms, each with its velocity half-step:
   C ẋ + c2 ẋ|ẋ| + F tanh(ẋ/v_reg) (:func:`analytic_dissipative`) by the trapezoidal rule,
   its implicit half linearly implicit (one Newton step; second order).
 
-:func:`stormer_verlet` is the one loop both use; which form applies is the law's:
-a non-empty velocity table is the tabulated form, an empty one the analytic.
+:func:`stormer_verlet` is the one loop both use (compiled once per form); which form applies
+is the law's: a non-empty velocity table is the tabulated form, an empty one the analytic.
 
 References
 ----------
@@ -55,9 +55,12 @@ def tabulated_dissipative(v0, u0, du, table, v):
 def analytic_dissipative(v, damping, quadratic, friction, v_reg):
     """C ẋ + c2 ẋ|ẋ| + F tanh(ẋ/v_reg) and its slope (the law's dissipative part, the same
     terms as :func:`panto_doe.model.forces.suspension_force`; a test checks they agree)."""
-    th = np.tanh(v / v_reg)
-    f = damping * v + quadratic * v * abs(v) + friction * th
-    df = damping + 2.0 * quadratic * abs(v) + friction * (1.0 - th * th) / v_reg
+    f = damping * v + quadratic * v * abs(v)
+    df = damping + 2.0 * quadratic * abs(v)
+    if friction != 0.0:  # without friction its terms are exact zeros: tanh skipped
+        th = np.tanh(v / v_reg)
+        f += friction * th
+        df += friction * (1.0 - th * th) / v_reg
     return f, df
 
 
@@ -110,10 +113,10 @@ def linear_half_step(v, rhs, half_h, mass, damping, quadratic, friction, v_reg, 
 @numba.njit(cache=True)
 def _half_step(v, rhs, half_h, mass, law, dtab, first):
     """The half-step of the law's form: ``law`` is (v0, u0, du) of the table ``dtab``, or
-    (C, c2, F, v_reg) when ``dtab`` is empty."""
-    if dtab.shape[0] > 0:
-        return newton_half_step(v, rhs, half_h, mass, law[0], law[1], law[2], dtab)
-    return linear_half_step(v, rhs, half_h, mass, law[0], law[1], law[2], law[3], first)
+    (C, c2, F, v_reg) when ``dtab`` is None."""
+    if dtab is None:
+        return linear_half_step(v, rhs, half_h, mass, law[0], law[1], law[2], law[3], first)
+    return newton_half_step(v, rhs, half_h, mass, law[0], law[1], law[2], dtab)
 
 
 @numba.njit(cache=True)
@@ -121,7 +124,17 @@ def stormer_verlet(x_init, v_init, mass, h, n_sub, drive, x0, dx, etab, law, dta
     """x at every sample from (x_init, v_init), ``n_sub`` steps of ``h`` a sample, the force
     ``drive`` given at every step (``(n − 1) · n_sub + 1`` values for n samples), the
     elastic table ``etab`` on the grid ``x0 + k dx``, the dissipative law ``law``/``dtab``
-    (:func:`_half_step`)."""
+    (:func:`_half_step`; an empty ``dtab``: the analytic law)."""
+    # the loop compiled once per form, the analytic one with dtab None: a branch on None is
+    # resolved as it is compiled, one on the table's length is taken at every half-step
+    if dtab.shape[0] > 0:
+        return _integrate(x_init, v_init, mass, h, n_sub, drive, x0, dx, etab, law, dtab)
+    return _integrate(x_init, v_init, mass, h, n_sub, drive, x0, dx, etab, law, None)
+
+
+@numba.njit(cache=True)
+def _integrate(x_init, v_init, mass, h, n_sub, drive, x0, dx, etab, law, dtab):
+    """The loop of :func:`stormer_verlet` (``dtab`` None: the analytic law)."""
     n = (drive.shape[0] - 1) // n_sub + 1
     out = np.empty(n)
     x = x_init

@@ -219,7 +219,10 @@ def driven_problem(exp: DrivenExperiment) -> tuple[Problem, DrivenSetup]:
     tau_fine = resample.upsample(tau, setup.substeps, "linear")
 
     def driven_by(values: dict[str, float], force_fine: np.ndarray) -> np.ndarray:
-        drive = force_fine - values["force_bias_N"] - values["force_drift_N"] * tau_fine
+        bias, drift = values["force_bias_N"], values["force_drift_N"]
+        drive = force_fine
+        if bias or drift:  # zero: the force as it is (the subtraction would copy it twice)
+            drive = force_fine - bias - drift * tau_fine
         x_init, v_init = (values[name] for name in INITIAL_STATE)
         return position_response_fine(
             values, drive, dt, x_init, v_init, setup.substeps, span, setup.v_reg, inv.smoothing
