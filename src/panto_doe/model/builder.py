@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from panto_doe.model.exudyn_loader import load_exudyn
-from panto_doe.model.forces import MathNamespace, math_namespace
+from panto_doe.model.forces import math_namespace
 
 if TYPE_CHECKING:
     from panto_doe.model.run import RunConditions
@@ -54,14 +54,18 @@ class Builder:
         }
 
     # -- user functions -------------------------------------------------------------------
-    def coordinate_law(self, law: Callable[[MathNamespace, Any, Any, Any, Any], Any]) -> Any:
-        """User function ``f(t, u, v, offset)`` for a CoordinateSpringDamper (or None: linear)."""
+    def coordinate_law(self, law: Callable[..., Any], *, scaled: bool = False) -> Any:
+        """User function ``f(t, u, v, offset)`` for a CoordinateSpringDamper (or None: linear).
+
+        ``scaled``: the law is ``f(t, u, v, k, offset)``, ``k`` the connector's stiffness
+        parameter (which, like the offset, a PreStep action may change during a run).
+        """
         if self.backend == "linear":
             return 0
         m = math_namespace(self.backend)
 
         def uf(mbs: Any, t: Any, item: Any, u: Any, v: Any, k: Any, d: Any, offset: Any) -> Any:
-            return law(m, t, u, v, offset)
+            return law(m, t, u, v, k, offset) if scaled else law(m, t, u, v, offset)
 
         if self.backend == "python":
             return uf
@@ -77,7 +81,14 @@ class Builder:
         return symbolic
 
     def coordinate_connector(
-        self, markers: list[Any], law: Any, *, stiffness: float, damping: float, offset: float
+        self,
+        markers: list[Any],
+        law: Any,
+        *,
+        stiffness: float,
+        damping: float,
+        offset: float,
+        scaled: bool = False,
     ) -> Any:
         return self.mbs.AddObject(
             self.ii.ObjectConnectorCoordinateSpringDamper(
@@ -85,7 +96,7 @@ class Builder:
                 stiffness=stiffness,
                 damping=damping,
                 offset=offset,
-                springForceUserFunction=self.coordinate_law(law),
+                springForceUserFunction=self.coordinate_law(law, scaled=scaled),
             )
         )
 

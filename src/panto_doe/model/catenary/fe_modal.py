@@ -347,7 +347,11 @@ class _ModalStepper:
             self.shapes, self.mesh, self.record,
         )  # fmt: skip
         if complete:
-            slack = np.flatnonzero(fe.dropper_slack(self.dropper[2]))
+            stretch = self.dropper[2]
+            # one reduction a step: a dropper is slack only when the least stretched one is
+            slack = (
+                np.flatnonzero(fe.dropper_slack(stretch)) if fe.dropper_slack(stretch.min()) else ()
+            )
             self.record[-1] = len(slack)
             self.times.append(t - self.h)
             self.rows.append(self.record.copy())
@@ -356,18 +360,27 @@ class _ModalStepper:
         k_c = self.cp.contact_stiffness_N_per_m
         for i, c in enumerate(self.contacts):
             c.height_m, c.series = cs[i, k.HEIGHT], 1.0 / (1.0 + k_c * cs[i, k.COMPLIANCE])
+            c.update_connector()
 
 
 @dataclass
 class _Contact:
     """One contact point as Exudyn sees it: a penalty contact with a prescribed wire height
     (the modes' free height at the step's end) and the stiffness in series with the modes'
-    one-step compliance and the residual flexibility (``series`` = 1 / (1 + k_c g))."""
+    one-step compliance and the residual flexibility (``series`` = 1 / (1 + k_c g)).
+
+    In Exudyn the contact is a coordinate spring-damper from the ground to the pantograph's
+    contact coordinate whose stiffness and offset parameters carry ``series`` · k_c and the
+    wire height of the step (:meth:`update_connector`, once a step): its law is inside
+    Exudyn's Newton iteration and Jacobian. :meth:`evaluate` is the same law in Python at
+    the step's end, for the modes."""
 
     point: ContactPoint
     speed_m_per_s: float
     cp: fe.FECatenary
     height_of_marker: Any = None  # () -> the pantograph's contact height now [m]
+    set_connector: Any = None  # (stiffness [N/m], offset [m]) -> None: the connector's
+    linear: bool = False  # the linear backend: the connector is Exudyn's linear spring
     offset_m: float = 0.0
     height_m: float = 0.0
     series: float = 1.0
@@ -379,8 +392,27 @@ class _Contact:
     def evaluate(self) -> float:
         """The contact force at the pantograph's present state (kept in ``force_N``)."""
         penetration = float(self.height_of_marker()) - self.height_m - self.offset_m
-        self.force_N = self.series * contact_force(PYTHON_MATH, penetration, self.cp)
+        if self.linear:  # the linear branch of the onset ramp, as the connector's spring
+            self.force_N = (
+                self.series
+                * self.cp.contact_stiffness_N_per_m
+                * (penetration - self.cp.contact_smoothing_m)
+            )
+        else:
+            self.force_N = self.series * contact_force(PYTHON_MATH, penetration, self.cp)
         return self.force_N
+
+    def connector_parameters(self) -> tuple[float, float]:
+        """The connector's (stiffness, offset) for the present height and series factor (the
+        linear spring's offset includes the onset ramp's half-width, as the lumped line's)."""
+        shift = self.cp.contact_smoothing_m if self.linear else 0.0
+        stiffness = self.series * self.cp.contact_stiffness_N_per_m
+        return stiffness, self.height_m + self.offset_m + shift
+
+    def update_connector(self) -> None:
+        """Hand the connector the step's stiffness and offset (before it exists: nothing)."""
+        if self.set_connector is not None:
+            self.set_connector(*self.connector_parameters())
 
 
 def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnReader:
@@ -424,14 +456,23 @@ def _add_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
     state.force_N = c.static_force_N
     coords, mbs = b.exu.OutputVariableType.Coordinates, b.mbs
     state.height_of_marker = lambda: mbs.GetMarkerOutput(c.marker, coords)[0]
-
-    def on_pantograph(mb: Any, t: float, load: Any) -> float:
-        return -state.evaluate()
-
-    load = mbs.AddLoad(b.ii.LoadCoordinate(markerNumber=c.marker, loadUserFunction=on_pantograph))
-    b.sensors[f"{c.name}_contact_force"] = mbs.AddSensor(
-        b.ii.SensorLoad(loadNumber=load, storeInternal=True, writeToFile=False)
+    state.linear = b.backend == "linear"
+    stiffness, offset = state.connector_parameters()
+    connector = b.coordinate_connector(
+        [b.ground_coordinate, c.marker],
+        _contact_law(cp),
+        stiffness=stiffness,
+        damping=0.0,
+        offset=offset,
+        scaled=True,
     )
+
+    def set_connector(stiffness: float, offset: float) -> None:
+        mbs.SetObjectParameter(connector, "stiffness", stiffness)
+        mbs.SetObjectParameter(connector, "offset", offset)
+
+    state.set_connector = set_connector
+    b.sensor_object(f"{c.name}_contact_force", connector, "Force")
     if c.set_lateral is not None:
         c.set_lateral(fe.stagger_m(cp, c.x0_m))
 
@@ -441,6 +482,18 @@ def _add_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
         b.prestep_actions.append(move)
 
 
+def _contact_law(cp: fe.FECatenary) -> Any:
+    """The connector's law: u the contact coordinate, penetration u − offset, the penalty
+    law (:func:`panto_doe.model.forces.contact_force`) at the stiffness ``k`` (k_c in series
+    with the wire's compliance, :class:`_Contact`)."""
+    k_c = cp.contact_stiffness_N_per_m
+
+    def law(m: Any, t: Any, u: Any, v: Any, k: Any, offset: Any) -> Any:
+        return k / k_c * contact_force(m, u - offset, cp)
+
+    return law
+
+
 def _column_reader(stepper: _ModalStepper, names: list[str]) -> ColumnReader:
     """Contact forces (Exudyn's sensors), CW uplift at the supports and slack droppers (the
     modes' record of every step, at the sensors' times)."""
@@ -448,7 +501,7 @@ def _column_reader(stepper: _ModalStepper, names: list[str]) -> ColumnReader:
     def columns(series: Any) -> dict[str, np.ndarray]:
         t = series(f"{names[0]}_contact_force")[:, 0]
         out = {"time_s": t}
-        out.update({f"contact_force_{n}_N": -series(f"{n}_contact_force")[:, 1] for n in names})
+        out.update({f"contact_force_{n}_N": series(f"{n}_contact_force")[:, 1] for n in names})
         rows = np.array(stepper.rows)[stepper.steps_at(t)]
         for j, k in enumerate(stepper.support_numbers):
             out[f"uplift_at_support_{k}_m"] = rows[:, j]
