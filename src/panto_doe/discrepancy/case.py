@@ -56,6 +56,8 @@ class Case:
     ``plausible(values)`` returns why fitted values are physically implausible for the
     experiment, or "" (:mod:`panto_doe.discrepancy.plausibility`); ``tolerance`` is the
     declared accuracy of base values (fraction; others :data:`DEFAULT_TOLERANCE`).
+    ``max_nfev``, ``all_pairs``, ``n_pair_finalists``, ``tol`` and ``screen_pairs`` are the
+    search's settings (:func:`panto_doe.discrepancy.search.search`).
     """
 
     problem: Problem
@@ -68,6 +70,7 @@ class Case:
     all_pairs: bool = True
     n_pair_finalists: int = 3
     tol: float = 1e-8
+    screen_pairs: bool = False
     #: the kind's own parts of the results (set by the kind's ``build_case``)
     outputs: KindOutputs | None = None
     plausible: Callable[[dict[str, float]], str] = lambda values: ""

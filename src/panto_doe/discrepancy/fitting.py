@@ -23,6 +23,7 @@ C. J. Geyer, "Practical Markov chain Monte Carlo", Statistical Science 7 (1992) 
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -185,6 +186,10 @@ class FitResult:
     residual: np.ndarray
     nuisance: dict[int, tuple[float, float]]
     raw_rms: float = np.inf
+    #: d(residual / σ̂)/d(value) on the fit's samples, one column per fitted value in the
+    #: order of ``values``: the Jacobian the descent ended with (None: no descent, or one
+    #: finished on a coarse prediction)
+    jacobian: np.ndarray | None = None
 
     @property
     def rms(self) -> float:
@@ -332,13 +337,15 @@ def fit(
     # effects with several parameters, whose non-smooth costs have local minima)
     n_descents = 2 if len(names) >= 2 and len(u_starts) > 2 else 1
     u_starts = sorted(u_starts, key=lambda u: float(np.sum(rough(u) ** 2)))[:n_descents]
+    jacobian = None
     if problem.coarse is None:
-        best = min((solve(fun, u) for u in u_starts), key=lambda sol: sol.cost).x
+        sol = min((solve(fun, u) for u in u_starts), key=lambda sol: sol.cost)
+        best, jacobian = sol.x, sol.jac / scale
     else:  # descend on the cheap prediction, finish on this one
         finished = [_finish(fun, solve(rough, u), lo, hi) for u in u_starts]
         best = min(finished, key=lambda xc: xc[1])[0]
     values = dict(zip(names, (best * scale).tolist(), strict=True))
-    return evaluate(problem, values, len(specs), mask)
+    return dataclasses.replace(evaluate(problem, values, len(specs), mask), jacobian=jacobian)
 
 
 #: Chord steps of :func:`_finish` stop when the cost falls by less than this (cost = ½ χ²

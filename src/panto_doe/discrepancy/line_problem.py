@@ -12,7 +12,10 @@ Every evaluation is a full-model run per speed (three spans), so each fit must c
 Gauss–Newton steps: it starts from a fingerprint seed where one exists (aerodynamic uplift:
 the mean-force residual against v², on which the uplift acts one to one, so the seed is
 nearly the answer) and stops as soon as a step changes the cost by less than ``LINE_TOL``
-(far below one BIC unit), within ``LINE_MAX_NFEV``.
+(far below one BIC unit), within ``LINE_MAX_NFEV``. Pairs are sought by forward
+selection, each screened by one Gauss–Newton step before it is fitted
+(:func:`panto_doe.discrepancy.search._linearised_pair`): a pair whose partners cannot pay
+at that step costs two evaluations instead of a fit.
 
 The library is the line-test effects whose parameters the base model has
 (:func:`line_library`): the lumped line's catenary effects on a lumped line, the FE line's on
@@ -283,6 +286,7 @@ def line_case(exp: Experiment) -> Case:
         all_pairs=False,
         n_pair_finalists=2,
         tol=LINE_TOL,
+        screen_pairs=True,
     )
 
 

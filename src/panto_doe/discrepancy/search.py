@@ -25,7 +25,14 @@ Decision rule, with the margins derived from principle rather than tuned on our 
    ΔBIC ≤ −10 (effective samples), the singles being first refitted from the pair's own
    estimate of their parameters (a single kept when that fit is better) — so a pair never
    wins on a single that did not converge, only on what the second effect adds. A pair is
-   named when it is then the best candidate.
+   named when it is then the best candidate. On line tests a pair is first screened by
+   the same rule at one Gauss–Newton step (``screen_pairs``, :func:`_linearised_pair`):
+   evaluated at the singles' estimates combined (its fit's first start), its residual
+   moved along the Jacobian of its parameters (the partner's differenced there, where it
+   acts beside the other), and fitted only when that linearised pair lets each partner
+   pay; otherwise it is not ranked, like a fitted pair whose partner does not pay. Its
+   limit: a pair whose gain lies beyond the linear range of its parameters about that
+   start is not fitted.
 5. Unexplained: the systematic gap (RMS of the residual above the white-noise level) must
    shrink by ≥ 80 % — the success criterion — or the best candidate is not named
    and the verdict is ``unexplained`` (with the fingerprint) — unless what is left is below
@@ -70,7 +77,14 @@ import numpy as np
 
 from panto_doe.discrepancy.case import DEFAULT_TOLERANCE
 from panto_doe.discrepancy.effects import DRIFT, MEASUREMENT, Effect, ParamSpec, category
-from panto_doe.discrepancy.fitting import FitResult, Problem, delta_bic, evaluate, fit
+from panto_doe.discrepancy.fitting import (
+    FitResult,
+    Problem,
+    delta_bic,
+    effective_sample_size,
+    evaluate,
+    fit,
+)
 from panto_doe.discrepancy.plausibility import structure_at_dominant_frequency
 
 DELTA_BIC_MARGIN = 10.0
@@ -212,12 +226,15 @@ def _partners_pay(pair: Candidate, partners: tuple[Candidate, Candidate]) -> boo
 @dataclass(frozen=True)
 class Settings:
     """How the search fits: ``max_nfev`` and ``tol`` of each fit (fitting.fit), every pair
-    or forward selection (``all_pairs``), finalists of forward selection."""
+    or forward selection (``all_pairs``), finalists of forward selection, and whether a
+    pair is fitted only where its linearised fit says it can pay (``screen_pairs``,
+    :func:`_linearised_pair`)."""
 
     max_nfev: int = 30
     all_pairs: bool = True
     n_pair_finalists: int = N_PAIR_FINALISTS
     tol: float = 1e-8
+    screen_pairs: bool = False
 
 
 def _candidate(problem: Problem, name, effects, result: FitResult, null: FitResult, cat: str):
@@ -274,6 +291,54 @@ def _fit_pair(problem, a, b, seeds_of, refit, null_start, null, opt: Settings) -
     return _candidate(problem, f"{a.name}+{b.name}", effs, res, null, cat)
 
 
+#: Forward-difference step of :func:`_linearised_pair`, in units of a parameter's scale:
+#: the fits' own finite-difference step (fitting.fit).
+LINEARISED_STEP = 1e-3
+
+
+def _linearised_pair(problem: Problem, a: Candidate, b: Candidate, refit, null_start):
+    """The pair ``a+b`` as a Gauss–Newton step from its fit's first start predicts it.
+
+    The pair is evaluated at the singles' estimates combined (that start), and its residual
+    there is moved along the Jacobian of the pair's parameters: ``b``'s own parameters
+    differenced forward at that start (b may act only beside a: a masked partner), ``a``'s
+    and the refits' the columns ``a``'s own fit ended with (``FitResult.jacobian``; every
+    column differenced when it has none) — the least-squares optimum of the residual linear
+    in the pair's parameters, their bounds ignored (which can only lower the predicted sum
+    of squares). 1 + (b's parameters) evaluations. Its effective samples are the predicted
+    residual's. Returns the candidate with that predicted result (ΔBIC not set).
+    """
+    effs = a.effects + b.effects
+    specs = _specs(effs, refit)
+    start = _starts(specs, [{**null_start, **a.result.values, **b.result.values}], problem.base)
+    at = evaluate(problem, start[1], len(specs))
+    sigma = problem.sigma[np.searchsorted(np.unique(problem.channel), problem.channel)]
+    weighted = at.residual / sigma
+    own_b = {p.name for p in b.effects[0].params}
+    jac_a = a.result.jacobian
+    kept = {} if jac_a is None else dict(zip(a.result.values, jac_a.T, strict=True))
+    columns = []
+    for spec in specs:
+        if spec.name in kept and spec.name not in own_b:
+            columns.append(kept[spec.name])
+            continue
+        value = start[1][spec.name]
+        step = LINEARISED_STEP * spec.scale * max(1.0, abs(value) / spec.scale)
+        step = step if value + step <= spec.upper else -step
+        moved = evaluate(problem, {**start[1], spec.name: value + step}, len(specs))
+        columns.append((moved.residual / sigma - weighted) / step)
+    jac = np.column_stack(columns)
+    residual = (weighted - jac @ np.linalg.lstsq(jac, weighted, rcond=None)[0]) * sigma
+    n_eff = sum(
+        effective_sample_size(residual[problem.channel == c]) for c in np.unique(problem.channel)
+    )
+    predicted = dataclasses.replace(
+        at, rss=float(residual @ residual), n_eff=n_eff, residual=residual, jacobian=None
+    )
+    cat = "+".join(sorted({a.category, b.category}))
+    return Candidate(f"{a.name}+{b.name}", effs, predicted, np.nan, np.nan, cat)
+
+
 def _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt: Settings):
     """Pairs of the pool (:func:`_pair_pool`), each ranked only when each partner pays for
     itself against the final singles (a single is refitted from a paying pair's estimate,
@@ -283,11 +348,15 @@ def _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt: Setting
         1 if _closure(problem, null, singles[0].result) < MIN_SYSTEMATIC_CLOSURE else 0
     )
     current = {c.name: c for c in singles}
-    fitted = []
+    fitted, screened = [], []
     for a, b in _pair_pool(singles, opt.all_pairs, n_final):
-        pair = _fit_pair(
-            problem, current[a.name], current[b.name], seeds_of, refit, null_start, null, opt
-        )
+        partners = (current[a.name], current[b.name])
+        if opt.screen_pairs:
+            predicted = _linearised_pair(problem, *partners, refit, null_start)
+            if not _partners_pay(predicted, partners):
+                screened.append(predicted)  # not ranked, as a pair whose partner does not pay
+                continue
+        pair = _fit_pair(problem, *partners, seeds_of, refit, null_start, null, opt)
         if _partners_pay(pair, (current[a.name], current[b.name])):
             for name in (a.name, b.name):
                 current[name] = _converge_single(
@@ -303,7 +372,7 @@ def _fit_pairs(problem, singles, seeds_of, refit, null_start, null, opt: Setting
         )
         for p, x, y in fitted
     ]
-    return sorted(current.values(), key=lambda c: c.delta_bic), pairs
+    return sorted(current.values(), key=lambda c: c.delta_bic), pairs + screened
 
 
 def _closure(problem: Problem, null: FitResult, result: FitResult) -> float:
@@ -447,6 +516,7 @@ def search(
     tol: float = 1e-8,
     plausible: Callable[[dict[str, float]], str] = lambda values: "",
     tolerance: dict[str, float] | None = None,
+    screen_pairs: bool = False,
 ) -> SearchOutcome:
     """Run the decision rule of the module docstring on one problem.
 
@@ -456,9 +526,11 @@ def search(
     are sought, not only those of forward selection (:func:`_pair_pool`; line tests, where
     one evaluation is a full-model run, switch it off). ``plausible(values)`` says why
     fitted values are physically implausible (or ""); ``tolerance`` is the declared
-    accuracy of base values (:func:`_drift_partner`).
+    accuracy of base values (:func:`_drift_partner`); ``screen_pairs`` fits a pair only
+    where its linearised fit says each partner can pay (:func:`_linearised_pair`; line
+    tests).
     """
-    opt = Settings(max_nfev, all_pairs, n_pair_finalists, tol)
+    opt = Settings(max_nfev, all_pairs, n_pair_finalists, tol, screen_pairs)
     null_start = {p.name: problem.base[p.name] for p in refit}
     null = fit(problem, list(refit), [null_start], max_nfev=max_nfev, tol=tol)
     singles = _fit_singles(problem, library, seeds_of, refit, null, opt)

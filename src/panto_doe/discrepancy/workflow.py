@@ -114,6 +114,7 @@ def diagnose(exp: KindExperiment) -> tuple[Case, SearchOutcome]:
         all_pairs=case.all_pairs,
         n_pair_finalists=case.n_pair_finalists,
         tol=case.tol,
+        screen_pairs=case.screen_pairs,
         plausible=case.plausible,
         # a gain error within the sensor's declared accuracy (of its range) is no effect
         tolerance={GAIN: exp.sensor.bias_fraction, **case.tolerance},

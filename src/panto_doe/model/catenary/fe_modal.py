@@ -448,7 +448,7 @@ def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnRe
 
 
 def _add_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
-    """The penalty contact of one contact point (:class:`_Contact`): its load and motion."""
+    """The penalty contact of one contact point (:class:`_Contact`): its connector and motion."""
     c = state.point
     state.offset_m = (
         c.position[2] - state.height_m - contact_penetration_m(cp, c.static_force_N / state.series)
