@@ -39,31 +39,21 @@ import numpy as np  # noqa: E402
 from fe_modal_line_fit import evaluation  # noqa: E402
 
 from panto_doe.model.catenary import fe, fe_modal  # noqa: E402
-from panto_doe.model.forces import contact_penetration_m  # noqa: E402
 
 FRICTION_PATH = "head_suspension.friction_N"
 
 
 def _former_add_contact(b: Any, cp: fe.FECatenary, state: Any) -> None:
     """The former contact: a Python load evaluated at every call (its sensor holds −F)."""
-    c = state.point
-    state.offset_m = (
-        c.position[2] - state.height_m - contact_penetration_m(cp, c.static_force_N / state.series)
-    )
-    state.force_N = c.static_force_N
-    coords, mbs = b.exu.OutputVariableType.Coordinates, b.mbs
-    state.height_of_marker = lambda: mbs.GetMarkerOutput(c.marker, coords)[0]
-    load = mbs.AddLoad(
+    fe_modal.follow_contact(b, cp, state)
+    load = b.mbs.AddLoad(
         b.ii.LoadCoordinate(
-            markerNumber=c.marker, loadUserFunction=lambda mb, t, ld: -state.evaluate()
+            markerNumber=state.point.marker, loadUserFunction=lambda mb, t, ld: -state.evaluate()
         )
     )
-    b.sensors[f"{c.name}_contact_force"] = mbs.AddSensor(
+    b.sensors[f"{state.point.name}_contact_force"] = b.mbs.AddSensor(
         b.ii.SensorLoad(loadNumber=load, storeInternal=True, writeToFile=False)
     )
-    if c.set_lateral is not None:
-        c.set_lateral(fe.stagger_m(cp, c.x0_m))
-        b.prestep_actions.append(lambda t: c.set_lateral(fe.stagger_m(cp, state.x_at(t))))
 
 
 @contextlib.contextmanager

@@ -449,13 +449,8 @@ def add(b: Builder, cp: fe.FECatenary, contacts: list[ContactPoint]) -> ColumnRe
 
 def _add_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
     """The penalty contact of one contact point (:class:`_Contact`): its connector and motion."""
-    c = state.point
-    state.offset_m = (
-        c.position[2] - state.height_m - contact_penetration_m(cp, c.static_force_N / state.series)
-    )
-    state.force_N = c.static_force_N
-    coords, mbs = b.exu.OutputVariableType.Coordinates, b.mbs
-    state.height_of_marker = lambda: mbs.GetMarkerOutput(c.marker, coords)[0]
+    c, mbs = state.point, b.mbs
+    follow_contact(b, cp, state)
     state.linear = b.backend == "linear"
     stiffness, offset = state.connector_parameters()
     connector = b.coordinate_connector(
@@ -473,6 +468,18 @@ def _add_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
 
     state.set_connector = set_connector
     b.sensor_object(f"{c.name}_contact_force", connector, "Force")
+
+
+def follow_contact(b: Builder, cp: fe.FECatenary, state: _Contact) -> None:
+    """A contact point's static offset, its reader of the contact height and its stagger
+    (whatever Exudyn item carries the contact force)."""
+    c = state.point
+    state.offset_m = (
+        c.position[2] - state.height_m - contact_penetration_m(cp, c.static_force_N / state.series)
+    )
+    state.force_N = c.static_force_N
+    coords, mbs = b.exu.OutputVariableType.Coordinates, b.mbs
+    state.height_of_marker = lambda: mbs.GetMarkerOutput(c.marker, coords)[0]
     if c.set_lateral is not None:
         c.set_lateral(fe.stagger_m(cp, c.x0_m))
 
