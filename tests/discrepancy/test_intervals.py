@@ -24,7 +24,10 @@ from panto_doe.discrepancy.fitting import Problem, fit
 from panto_doe.discrepancy.intervals import (
     NARROW_WIDTH,
     NUISANCE,
+    RELATIVE_STEP,
     Z95,
+    _column,
+    jacobian,
     parameter_intervals,
     summary_entries,
 )
@@ -103,6 +106,46 @@ def test_a_fast_parameter_is_not_widened_by_the_slow_noise(draws):
     white = Z95 * np.sqrt(result.rss / (N - 2) / np.sum(COLUMNS["b"] ** 2))
     tau = (1 + RHO) / (1 - RHO)
     assert fast.hi - fast.lo < 0.5 * 2 * white * np.sqrt(tau)
+
+
+S_SPEC = ParamSpec("s", -1.0, 1.0, 1.0, (-1.0, 1.0), "test")  # first step ±1e-3 at s = 0
+
+
+def _one_parameter(model) -> Problem:
+    """A problem of one parameter ``s`` whose prediction is ``model(s)``, fitted at s = 0."""
+    return Problem(
+        "test", {"s": 0.0}, T, np.zeros(N), np.zeros(N, int), lambda v: model(v["s"]), 0.0, 0.0
+    )
+
+
+def test_a_secant_coarser_than_the_cost_is_refined_to_the_derivative():
+    """A feature of width 10⁻³ in s (a motion lingering beside a rounded kink): the first
+    step's secant (±10⁻³) is not the derivative; the column is the refined one's."""
+    width = RELATIVE_STEP
+    d = np.linspace(-2.0, 2.0, N) * width
+    problem = _one_parameter(lambda s: np.tanh((d - s) / width))
+    exact = 1.0 / (width * np.cosh(d / width) ** 2)  # ∂(y − tanh((d − s)/w))/∂s at s = 0
+    coarse = _column(problem, S_SPEC, {"s": 0.0}, RELATIVE_STEP, 1)
+    col = jacobian(problem, [S_SPEC], {"s": 0.0})[:, 0]
+    # the premise: the first step's column is off by more than 10 % of the derivative
+    assert np.linalg.norm(coarse - exact) > 0.1 * np.linalg.norm(exact)
+    # a tenth of the first step: central-difference error (h/w)²/3 ≈ 0.3 %; 1 % allows it
+    assert np.linalg.norm(col - exact) < 0.01 * np.linalg.norm(exact)
+
+
+def test_a_resolved_or_rough_column_is_the_first_steps():
+    """Smooth (the two sines: every step agrees) and rough (a ripple whose secant error
+    grows tenfold with each refinement, so no two steps agree): the first step's column,
+    bit for bit."""
+    ripple = np.arange(N)
+    smooth = _one_parameter(lambda s: s * COLUMNS["a"])
+    rough = _one_parameter(lambda s: s * COLUMNS["a"] + 1e-5 * np.sin(s / 1e-7 + ripple))
+    for problem in (smooth, rough):
+        first = _column(problem, S_SPEC, {"s": 0.0}, RELATIVE_STEP, 1)
+        assert np.array_equal(jacobian(problem, [S_SPEC], {"s": 0.0})[:, 0], first)
+    finer = _column(rough, S_SPEC, {"s": 0.0}, RELATIVE_STEP / 10, 1)
+    # the premise: refining the rough one's step changes its column by more than 2 %
+    assert np.linalg.norm(finer - first) > 0.02 * np.linalg.norm(finer)
 
 
 def test_collinear_pair_and_absent_term_are_not_identifiable():

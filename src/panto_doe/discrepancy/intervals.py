@@ -68,10 +68,20 @@ MAX_CORRELATION = 0.95
 #: median 95 % width ≤ 20 % of the value, scripts/interval_coverage.py), i.e. the value
 #: known to ±10 %.
 NARROW_WIDTH = 0.2
-#: Central-difference step as a share of max(scale, |value|): the fit's own step
-#: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps would
-#: differentiate the tabulated simulation's interpolation noise.
+#: First central-difference step as a share of max(scale, |value|): the fit's own step
+#: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps differentiate the
+#: tabulated simulation's interpolation noise, so a finer one is taken only where this one
+#: does not resolve the cost (:func:`jacobian`).
 RELATIVE_STEP = 1e-3
+#: Each refinement divides the step by this (central differences: the error ∝ step², so a
+#: converged column changes by ≲ 1 % of its own error when refined).
+STEP_REFINEMENT = 10
+#: Two steps agree when their columns differ by at most this share of the finer one's
+#: norm: the interval's width is set by the column, so it is then right to about this share
+#: (a tenth of the coverage target's margin, z 1.96 against 1.64 for 95 % and 90 %).
+RESOLVED_CHANGE = 0.02
+#: Steps tried: the first and up to this many refinements (down to 10⁻⁵ of the scale).
+MAX_REFINEMENTS = 2
 #: Bartlett window length as a multiple of the lag where the residual's autocorrelation has
 #: died out (Geyer's initial positive sequence): the window's weights are then ≥ 2/3 over
 #: the correlated lags (an AR(1) of τ_int 19 is under-read by ≈ 4 % in variance).
@@ -161,17 +171,42 @@ def meat(residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
     return out * n / max(n - k, 1)
 
 
+def _column(problem: Problem, spec: ParamSpec, values: dict[str, float], h: float, k: int):
+    """Central difference of the residual in ``spec`` over ±``h`` (one-sided at a bound)."""
+    x = values[spec.name]
+    up, down = min(x + h, spec.upper), max(x - h, spec.lower)
+    r_up = evaluate(problem, {**values, spec.name: up}, k).residual
+    r_down = evaluate(problem, {**values, spec.name: down}, k).residual
+    return (r_up - r_down) / max(up - down, 1e-300)
+
+
 def jacobian(problem: Problem, specs: Sequence[ParamSpec], values: dict[str, float]) -> np.ndarray:
     """∂(residual)/∂θ at ``values`` by central differences (one-sided at a bound), the
-    residual that of :func:`evaluate` (sensor bias and drift projected out): n × k."""
+    residual that of :func:`evaluate` (sensor bias and drift projected out): n × k.
+
+    The interval is the local linearisation of the cost, and a secant coarser than the
+    cost's curvature is not its derivative: a free decay that ends resting beside its
+    end-stop kink, where ±:data:`RELATIVE_STEP` of S is ±40 µm and the law rounds the kink
+    over σ̂/5, about 1 µm (:func:`panto_doe.discrepancy.rig_problem.kink_smoothing_m`). Each column is therefore the secant of the largest step that agrees
+    (:data:`RESOLVED_CHANGE`) with the secant of a :data:`STEP_REFINEMENT` times smaller
+    one, trying :data:`RELATIVE_STEP` and up to :data:`MAX_REFINEMENTS` refinements; when
+    no two agree — a cost that is rough at every step tried (stick–slip events, the
+    tabulation's interpolation noise) — the first step's, the fit's own. A column resolved
+    at the first step is what it was without the check. Cost: 4 evaluations per parameter,
+    2 more for each step that does not agree.
+    """
     cols = []
     for spec in specs:
-        x = values[spec.name]
-        h = RELATIVE_STEP * max(spec.scale, abs(x))
-        up, down = min(x + h, spec.upper), max(x - h, spec.lower)
-        r_up = evaluate(problem, {**values, spec.name: up}, len(specs)).residual
-        r_down = evaluate(problem, {**values, spec.name: down}, len(specs)).residual
-        cols.append((r_up - r_down) / max(up - down, 1e-300))
+        h = RELATIVE_STEP * max(spec.scale, abs(values[spec.name]))
+        steps = [_column(problem, spec, values, h, len(specs))]
+        chosen = steps[0]
+        for _ in range(MAX_REFINEMENTS):
+            h /= STEP_REFINEMENT
+            steps.append(_column(problem, spec, values, h, len(specs)))
+            if np.linalg.norm(steps[-2] - steps[-1]) <= RESOLVED_CHANGE * np.linalg.norm(steps[-1]):
+                chosen = steps[-2]
+                break
+        cols.append(chosen)
     return np.column_stack(cols)
 
 
