@@ -75,6 +75,9 @@ class Case(NamedTuple):
     substeps: int = 0
     #: CPU bound of the record's process (0: none)
     cpu_s: float = 0.0
+    #: driven records: white force noise as a share of the force's range (the score
+    #: table's; 0: the force recorded exactly, no error in the input variable)
+    force_noise: float = FORCE_NOISE
 
 
 class CpuLimit(Exception):
@@ -138,7 +141,7 @@ def driven_record(folder: Path, case: Case, rng: np.random.Generator) -> tuple[P
         # workflow's law (driven/law.py, f = … + (K_B − K) ramp(x − S)) names the total K_B
         truth["end_stop_stiffness_N_per_m"] += BASE["stiffness_N_per_m"]
     u = multisine(rng, 0.5, 15.0, FORCE_RMS_N)
-    rec = generate(sys_, u, DURATION_S, case.fs_hz, rng, FORCE_NOISE, 0.0, BIAS, DRIFT)
+    rec = generate(sys_, u, DURATION_S, case.fs_hz, rng, case.force_noise, 0.0, BIAS, DRIFT)
     x = rec.x + ar1(rng, rec.x.size, case.rho, POSITION_NOISE * np.ptp(rec.x_true))
     more = {
         "candidates": [case.effect],
@@ -317,6 +320,12 @@ def main(argv=None) -> int:
         default=0,
         help="driven: integration steps per sample (0: default)",
     )
+    ap.add_argument(
+        "--force-noise",
+        type=float,
+        default=FORCE_NOISE,
+        help="driven: white force noise, share of the force's range",
+    )
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument(
         "--cpu-seconds",
@@ -342,6 +351,7 @@ def main(argv=None) -> int:
             args.rho,
             args.substeps,
             args.cpu_seconds,
+            args.force_noise,
         )
         for s in range(args.first_seed, args.first_seed + args.seeds)
         for e in effects
