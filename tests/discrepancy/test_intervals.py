@@ -20,7 +20,7 @@ from scipy.stats import norm
 
 from panto_doe.cli import build_parser
 from panto_doe.discrepancy.effects import ParamSpec
-from panto_doe.discrepancy.fitting import Problem, fit
+from panto_doe.discrepancy.fitting import Problem, fit, initial_positive_lag
 from panto_doe.discrepancy.intervals import (
     NARROW_WIDTH,
     NUISANCE,
@@ -28,6 +28,7 @@ from panto_doe.discrepancy.intervals import (
     Z95,
     _column,
     jacobian,
+    lag_window,
     parameter_intervals,
     summary_entries,
 )
@@ -146,6 +147,36 @@ def test_a_resolved_or_rough_column_is_the_first_steps():
     finer = _column(rough, S_SPEC, {"s": 0.0}, RELATIVE_STEP / 10, 1)
     # the premise: refining the rough one's step changes its column by more than 2 %
     assert np.linalg.norm(finer - first) > 0.02 * np.linalg.norm(finer)
+
+
+def test_a_score_correlated_longer_than_the_residual_widens_the_window():
+    """Resonant noise (AR(2), poles 0.97 e^{±iω₀}, period 10 samples; correlation time
+    ≈ 33 samples) and a sine at ω₀: the residual's initial positive sequence ends within half
+    a period, the score's (residual × sine) keeps its sign. The intervals cover the sine's
+    amplitude in 90–99 % of 200 draws; with the window of the residual's lag alone they do
+    not (so the check can fail)."""
+    omega, pole = 2 * np.pi / 10, 0.97
+    col = np.sin(omega * np.arange(N))
+    spec = ParamSpec("c", -10.0, 10.0, 1.0, (-10.0, 10.0), "test")
+    hits = old_hits = 0
+    for seed in range(200):
+        w = np.random.default_rng(seed).normal(0.0, 0.05, N + 200)
+        e = np.zeros(N + 200)
+        for i in range(2, e.size):
+            e[i] = 2 * pole * np.cos(omega) * e[i - 1] - pole**2 * e[i - 2] + w[i]
+        problem = _problem(0.5 * col + e[200:], {"c": col})
+        result = fit(problem, [spec], [{"c": 0.5}])
+        (c,) = parameter_intervals(problem, [spec], result, {}, {"c": "effect"}).parameters
+        hits += c.lo <= 0.5 <= c.hi
+        r = result.residual - np.mean(result.residual)
+        gamma = np.correlate(r, r, "full")[N - 1 :] / N
+        window = lag_window(N, initial_positive_lag(gamma / gamma[0]))
+        s = np.array([col[: N - h] @ col[h:] for h in range(window.size)])
+        b = window[0] * gamma[0] * s[0] + 2 * np.sum(window[1:] * gamma[1 : window.size] * s[1:])
+        old_hits += abs(result.values["c"] - 0.5) <= Z95 * np.sqrt(b * N / (N - 1)) / s[0]
+    # 200 draws: a standard error of 1.5 % at 95 %; 0.90 and 0.99 are > 3 of them away
+    assert 0.90 <= hits / 200 <= 0.99, hits
+    assert old_hits / 200 < 0.90, old_hits
 
 
 def test_collinear_pair_and_absent_term_are_not_identifiable():

@@ -157,6 +157,11 @@ def integrated_time(rho: np.ndarray) -> float:
     return _sequence(rho)[0]
 
 
+def initial_positive_lag(rho: np.ndarray) -> int:
+    """The lag (≥ 1) where Geyer's initial positive sequence of ``rho`` ends."""
+    return _sequence(rho)[1]
+
+
 def _sequence(rho: np.ndarray) -> tuple[float, int]:
     """(τ_int ≥ 1, the lag where the initial positive sequence ends ≥ 1) of ``rho``."""
     tau = -1.0

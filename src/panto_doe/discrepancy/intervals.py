@@ -8,7 +8,8 @@ in the fit) is differentiated by central differences in each fitted parameter, a
 
 per channel, G the Jacobian of the residual weighted as the fit weights it (1/σ̂ of each
 channel), γ̂ the autocovariance of the weighted residual and w_h a Bartlett lag window
-(:func:`lag_window`). For white noise B = σ² A and the interval is the textbook
+(:func:`lag_window`, as long as the slowest of the residual's and the parameters' scores'
+correlations, :func:`meat`). For white noise B = σ² A and the interval is the textbook
 ``1.96 √diag(σ² A⁻¹)``; for a sensitivity constant in time (a bias) it is that interval
 widened by √τ_int, τ_int the residual's integrated autocorrelation time — the effective
 sample size of the ΔBIC (:func:`panto_doe.discrepancy.fitting.effective_sample_size`).
@@ -17,8 +18,8 @@ parameter acting at the motion's frequencies is widened by the noise spectrum th
 at zero frequency.
 
 Why not a block bootstrap or a profile likelihood: both refit the model tens to hundreds of
-times, and on a line test every evaluation is a full-model run; this needs 2k evaluations
-for k parameters, a few per cent of a search.
+times, and on a line test every evaluation is a full-model run; this needs 4k evaluations
+for k parameters (:func:`jacobian`), a few per cent of a search.
 
 A parameter is *not identifiable from this record* when its interval contains the value at
 which its term is absent (``ParamSpec.off``: 0, a sensor gain 1; tested for the named
@@ -52,7 +53,7 @@ from panto_doe.discrepancy.fitting import (
     FitResult,
     Problem,
     evaluate,
-    initial_positive_sequence,
+    initial_positive_lag,
 )
 from panto_doe.units import unit_of
 
@@ -82,9 +83,10 @@ STEP_REFINEMENT = 10
 RESOLVED_CHANGE = 0.02
 #: Steps tried: the first and up to this many refinements (down to 10⁻⁵ of the scale).
 MAX_REFINEMENTS = 2
-#: Bartlett window length as a multiple of the lag where the residual's autocorrelation has
-#: died out (Geyer's initial positive sequence): the window's weights are then ≥ 2/3 over
-#: the correlated lags (an AR(1) of τ_int 19 is under-read by ≈ 4 % in variance).
+#: Bartlett window length as a multiple of the lag where the correlation has died out
+#: (Geyer's initial positive sequence of the residual's or a score's autocorrelation,
+#: :func:`meat`): the window's weights are then ≥ 2/3 over the correlated lags (an AR(1) of
+#: τ_int 19 is under-read by ≈ 4 % in variance).
 WINDOW_PER_CORRELATION_LAG = 3
 #: An eigenvalue of JᵀJ (scaled parameters) below this share of the largest is a direction
 #: the record does not fix: its sensitivity is under 10⁻⁶ of the largest, the accuracy of
@@ -159,12 +161,22 @@ def _cross(a: np.ndarray, b: np.ndarray, length: int) -> np.ndarray:
 
 def meat(residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
     """B = Σ_{|h|<H} w_h γ̂(h) Σ_t g_t g_{t+h}ᵀ of one channel (weighted residual and
-    Jacobian, samples in rows), with the lag window of :func:`lag_window`."""
+    Jacobian, samples in rows), with the lag window of :func:`lag_window`.
+
+    The window spans the correlation of every parameter's score g_j r: its length is set by
+    the longest of the lags where the initial positive sequences of the residual's
+    autocorrelation and of each score's, γ̂(h) Σ_t g_jt g_j,t+h, end. The residual's alone
+    is too short where both oscillate — an output-error residual of a noisy force filtered
+    by the resonance, a sensitivity at the motion's upper band (the driven mass): their
+    pairs of lags turn negative within half a period while the product keeps its sign.
+    """
     n, k = jac.shape
-    w = lag_window(n, initial_positive_sequence(residual)[1])
     r = residual - np.mean(residual)
-    gamma = _cross(r[:, None], r[:, None], w.size)[:, 0, 0] / n
-    s = _cross(jac, jac, w.size)
+    lags = max(n // 2, 1)
+    gamma = _cross(r[:, None], r[:, None], lags)[:, 0, 0] / n
+    s = _cross(jac, jac, lags)
+    corr = [gamma, *(gamma * s[:, j, j] for j in range(k))]
+    w = lag_window(n, max(initial_positive_lag(c / c[0]) for c in corr if c[0] > 0))
     out = w[0] * gamma[0] * s[0]
     for h in range(1, w.size):
         out = out + w[h] * gamma[h] * (s[h] + s[h].T)
@@ -187,7 +199,8 @@ def jacobian(problem: Problem, specs: Sequence[ParamSpec], values: dict[str, flo
     The interval is the local linearisation of the cost, and a secant coarser than the
     cost's curvature is not its derivative: a free decay that ends resting beside its
     end-stop kink, where ±:data:`RELATIVE_STEP` of S is ±40 µm and the law rounds the kink
-    over σ̂/5, about 1 µm (:func:`panto_doe.discrepancy.rig_problem.kink_smoothing_m`). Each column is therefore the secant of the largest step that agrees
+    over σ̂/5, about 1 µm (:func:`panto_doe.discrepancy.rig_problem.kink_smoothing_m`).
+    Each column is therefore the secant of the largest step that agrees
     (:data:`RESOLVED_CHANGE`) with the secant of a :data:`STEP_REFINEMENT` times smaller
     one, trying :data:`RELATIVE_STEP` and up to :data:`MAX_REFINEMENTS` refinements; when
     no two agree — a cost that is rough at every step tried (stick–slip events, the
