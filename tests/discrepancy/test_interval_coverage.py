@@ -21,6 +21,12 @@ TABLES = {
     "driven": SCORES / "interval_coverage_output_error_50Hz.csv",
     "free_decay": SCORES / "interval_coverage_free_decay.csv",
 }
+#: the driven table at 38 sub-steps (the integrator's bias removed), with the force noisy
+#: and exact: the docs quote their summary lines
+SUMMARIES = {
+    "substeps38": SCORES / "driven_coverage_substeps38.csv",
+    "substeps38_exact_force": SCORES / "driven_coverage_substeps38_exact_force.csv",
+}
 
 
 def _script():
@@ -35,9 +41,9 @@ def _checked(path: Path) -> pd.DataFrame:
     return pd.read_csv(path).dropna(subset=["parameter"])
 
 
-@pytest.mark.parametrize("name", sorted(TABLES))
-def test_recorded_rows_say_what_their_numbers_say(name: str) -> None:
-    rows = _checked(TABLES[name])
+@pytest.mark.parametrize("path", [*TABLES.values(), *SUMMARIES.values()], ids=lambda p: p.stem)
+def test_recorded_rows_say_what_their_numbers_say(path: Path) -> None:
+    rows = _checked(path)
     inside = (rows["lo"] <= rows["true"]) & (rows["true"] <= rows["hi"])
     assert (rows["covered"] == inside.astype(int)).all()
     width = (rows["hi"] - rows["lo"]) / rows["true"].abs()
@@ -52,6 +58,15 @@ def test_the_docs_tables_are_the_recorded_ones(name: str) -> None:
     lines = [line for line in _script().table(rows).splitlines() if line.strip()]
     missing = [line for line in lines if line.strip() not in text]
     assert not missing, missing
+
+
+@pytest.mark.parametrize("name", sorted(SUMMARIES))
+def test_the_docs_summaries_are_the_recorded_ones(name: str) -> None:
+    """The coverage totals the script prints for these CSVs stand in docs/discrepancy.md."""
+    text = (ROOT / "docs" / "discrepancy.md").read_text(encoding="utf-8")
+    rows = pd.read_csv(SUMMARIES[name]).to_dict("records")
+    lines = [line for line in _script().table(rows).splitlines() if line.startswith(("all", "eff"))]
+    assert lines and all(line in text for line in lines), lines
 
 
 # one cheap record of each kind (a few CPU seconds each): the driven generator's stiffness
