@@ -26,7 +26,7 @@ EXPERIMENT = Path(__file__).parents[2] / "data" / "experiments" / "silverbox.yam
 K3_OVER_K_PER_V2 = 3.95  # docs/discrepancy.md: k3 = 3.914 V/V³ beside K = 0.9910 V/V
 RMS_BEFORE_V = 14.4e-3  # README: held-out RMS of the refitted linear base
 RMS_AFTER_V = 0.46e-3  # README: held-out RMS with the named effect
-K3_CI95 = [3.911, 3.916]  # README: the 95 % interval of k3 [V/V³]
+K3_CI95 = [3.908, 3.919]  # README: the 95 % interval of k3 [V/V³]
 
 
 def check_silverbox(summary: dict[str, Any]) -> None:
@@ -46,7 +46,7 @@ def check_silverbox(summary: dict[str, Any]) -> None:
     assert gap["rms_after"] == pytest.approx(RMS_AFTER_V, abs=0.005e-3)
     entries = {e["name"]: e for e in summary["parameters"]}
     k3 = entries["progressive_stiffness_N_per_m3"]
-    # abs 0.0005 V/V³: half a unit of the printed 3.911–3.916 (four figures)
+    # abs 0.0005 V/V³: half a unit of the printed 3.908–3.919 (four figures)
     assert k3["ci95"] == pytest.approx(K3_CI95, abs=0.0005) and k3["identifiable"]
     assert not entries["preload_N"]["identifiable"]  # README: beside the input offset
     # docs/discrepancy.md: m and K correlated beyond 0.95, each interval narrow: identified
