@@ -183,7 +183,9 @@ def meat(residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
     return out * n / max(n - k, 1)
 
 
-def _column(problem: Problem, spec: ParamSpec, values: dict[str, float], h: float, k: int):
+def _column(
+    problem: Problem, spec: ParamSpec, values: dict[str, float], h: float, k: int
+) -> np.ndarray:
     """Central difference of the residual in ``spec`` over ±``h`` (one-sided at a bound)."""
     x = values[spec.name]
     up, down = min(x + h, spec.upper), max(x - h, spec.lower)
