@@ -27,6 +27,7 @@ K3_OVER_K_PER_V2 = 3.95  # docs/discrepancy.md: k3 = 3.914 V/V³ beside K = 0.99
 RMS_BEFORE_V = 14.4e-3  # README: held-out RMS of the refitted linear base
 RMS_AFTER_V = 0.46e-3  # README: held-out RMS with the named effect
 K3_CI95 = [3.908, 3.919]  # README: the 95 % interval of k3 [V/V³]
+M_K_CORRELATION = 0.94  # docs/discrepancy.md: the correlation of m and K
 
 
 def check_silverbox(summary: dict[str, Any]) -> None:
@@ -49,10 +50,13 @@ def check_silverbox(summary: dict[str, Any]) -> None:
     # abs 0.0005 V/V³: half a unit of the printed 3.908–3.919 (four figures)
     assert k3["ci95"] == pytest.approx(K3_CI95, abs=0.0005) and k3["identifiable"]
     assert not entries["preload_N"]["identifiable"]  # README: beside the input offset
-    # docs/discrepancy.md: m and K correlated beyond 0.95, each interval narrow: identified
-    for name, partner in (("mass_kg", "stiffness_N_per_m"), ("stiffness_N_per_m", "mass_kg")):
+    # docs/discrepancy.md: m and K correlated 0.94, each interval narrow: identified
+    corr = summary["parameter_correlation"]
+    names = corr["names"]
+    rho = corr["matrix"][names.index("mass_kg")][names.index("stiffness_N_per_m")]
+    assert rho == pytest.approx(M_K_CORRELATION, abs=0.005)  # half a unit of the printed 0.94
+    for name in ("mass_kg", "stiffness_N_per_m"):
         assert entries[name]["identifiable"], entries[name]
-        assert partner in entries[name]["correlated_with"], entries[name]
 
 
 # the whole diagnosis on 86 750 samples, output_error with 11 sub-steps: 10–15 min

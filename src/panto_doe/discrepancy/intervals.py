@@ -29,9 +29,8 @@ another fitted parameter *and* its own interval is wide (wider than :data:`NARRO
 its value), or when its interval fills the fit's bounds (a direction the record does not
 fix: a preload beside the force sensor's bias, one constant force). A narrow interval is
 identified whatever its correlations: the marginal interval is the projection of the joint
-confidence region, so a partner's freedom is already in it (the Silverbox record fixes its
-mass and stiffness to ±0.02 % each although they are correlated beyond 0.95); such a
-correlation is reported beside the interval (``correlated_with``), not as a failure.
+confidence region, so a partner's freedom is already in it; such a correlation is reported
+beside the interval (``correlated_with``), not as a failure.
 
 References
 ----------
