@@ -20,11 +20,15 @@ from scipy.stats import norm
 
 from panto_doe.cli import build_parser
 from panto_doe.discrepancy.effects import ParamSpec
-from panto_doe.discrepancy.fitting import Problem, fit
+from panto_doe.discrepancy.fitting import Problem, fit, initial_positive_lag
 from panto_doe.discrepancy.intervals import (
     NARROW_WIDTH,
     NUISANCE,
+    RELATIVE_STEP,
     Z95,
+    _column,
+    jacobian,
+    lag_window,
     parameter_intervals,
     summary_entries,
 )
@@ -103,6 +107,76 @@ def test_a_fast_parameter_is_not_widened_by_the_slow_noise(draws):
     white = Z95 * np.sqrt(result.rss / (N - 2) / np.sum(COLUMNS["b"] ** 2))
     tau = (1 + RHO) / (1 - RHO)
     assert fast.hi - fast.lo < 0.5 * 2 * white * np.sqrt(tau)
+
+
+S_SPEC = ParamSpec("s", -1.0, 1.0, 1.0, (-1.0, 1.0), "test")  # first step ±1e-3 at s = 0
+
+
+def _one_parameter(model) -> Problem:
+    """A problem of one parameter ``s`` whose prediction is ``model(s)``, fitted at s = 0."""
+    return Problem(
+        "test", {"s": 0.0}, T, np.zeros(N), np.zeros(N, int), lambda v: model(v["s"]), 0.0, 0.0
+    )
+
+
+def test_a_secant_coarser_than_the_cost_is_refined_to_the_derivative():
+    """A feature of width 10⁻³ in s (a motion lingering beside a rounded kink): the first
+    step's secant (±10⁻³) is not the derivative; the column is the refined one's."""
+    width = RELATIVE_STEP
+    d = np.linspace(-2.0, 2.0, N) * width
+    problem = _one_parameter(lambda s: np.tanh((d - s) / width))
+    exact = 1.0 / (width * np.cosh(d / width) ** 2)  # ∂(y − tanh((d − s)/w))/∂s at s = 0
+    coarse = _column(problem, S_SPEC, {"s": 0.0}, RELATIVE_STEP, 1)
+    col = jacobian(problem, [S_SPEC], {"s": 0.0})[:, 0]
+    # the premise: the first step's column is off by more than 10 % of the derivative
+    assert np.linalg.norm(coarse - exact) > 0.1 * np.linalg.norm(exact)
+    # a tenth of the first step: central-difference error (h/w)²/3 ≈ 0.3 %; 1 % allows it
+    assert np.linalg.norm(col - exact) < 0.01 * np.linalg.norm(exact)
+
+
+def test_a_resolved_or_rough_column_is_the_first_steps():
+    """Smooth (the two sines: every step agrees) and rough (a ripple whose secant error
+    grows tenfold with each refinement, so no two steps agree): the first step's column,
+    bit for bit."""
+    ripple = np.arange(N)
+    smooth = _one_parameter(lambda s: s * COLUMNS["a"])
+    rough = _one_parameter(lambda s: s * COLUMNS["a"] + 1e-5 * np.sin(s / 1e-7 + ripple))
+    for problem in (smooth, rough):
+        first = _column(problem, S_SPEC, {"s": 0.0}, RELATIVE_STEP, 1)
+        assert np.array_equal(jacobian(problem, [S_SPEC], {"s": 0.0})[:, 0], first)
+    finer = _column(rough, S_SPEC, {"s": 0.0}, RELATIVE_STEP / 10, 1)
+    # the premise: refining the rough one's step changes its column by more than 2 %
+    assert np.linalg.norm(finer - first) > 0.02 * np.linalg.norm(finer)
+
+
+def test_a_score_correlated_longer_than_the_residual_widens_the_window():
+    """Resonant noise (AR(2), poles 0.97 e^{±iω₀}, period 10 samples; correlation time
+    ≈ 33 samples) and a sine at ω₀: the residual's initial positive sequence ends within half
+    a period, the score's (residual × sine) keeps its sign. The intervals cover the sine's
+    amplitude in 90–99 % of 200 draws; with the window of the residual's lag alone they do
+    not (so the check can fail)."""
+    omega, pole = 2 * np.pi / 10, 0.97
+    col = np.sin(omega * np.arange(N))
+    spec = ParamSpec("c", -10.0, 10.0, 1.0, (-10.0, 10.0), "test")
+    hits = old_hits = 0
+    for seed in range(200):
+        w = np.random.default_rng(seed).normal(0.0, 0.05, N + 200)
+        e = np.zeros(N + 200)
+        for i in range(2, e.size):
+            e[i] = 2 * pole * np.cos(omega) * e[i - 1] - pole**2 * e[i - 2] + w[i]
+        problem = _problem(0.5 * col + e[200:], {"c": col})
+        result = fit(problem, [spec], [{"c": 0.5}])
+        (c,) = parameter_intervals(problem, [spec], result, {}, {"c": "effect"}).parameters
+        hits += c.lo <= 0.5 <= c.hi
+        r = result.residual - np.mean(result.residual)
+        gamma = np.correlate(r, r, "full")[N - 1 :] / N
+        window = lag_window(N, initial_positive_lag(gamma / gamma[0]))
+        s = np.array([col[: N - h] @ col[h:] for h in range(window.size)])
+        b = window[0] * gamma[0] * s[0] + 2 * np.sum(window[1:] * gamma[1 : window.size] * s[1:])
+        old_hits += abs(result.values["c"] - 0.5) <= Z95 * np.sqrt(b * N / (N - 1)) / s[0]
+    # 200 draws: a standard error of 1.5 % at 95 %; 0.90 and 0.99 are > 3 of them away
+    assert 0.90 <= hits / 200 <= 0.99, hits
+    assert old_hits / 200 < 0.90, old_hits
 
 
 def test_collinear_pair_and_absent_term_are_not_identifiable():

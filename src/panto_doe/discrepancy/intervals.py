@@ -8,7 +8,8 @@ in the fit) is differentiated by central differences in each fitted parameter, a
 
 per channel, G the Jacobian of the residual weighted as the fit weights it (1/σ̂ of each
 channel), γ̂ the autocovariance of the weighted residual and w_h a Bartlett lag window
-(:func:`lag_window`). For white noise B = σ² A and the interval is the textbook
+(:func:`lag_window`, as long as the slowest of the residual's and the parameters' scores'
+correlations, :func:`meat`). For white noise B = σ² A and the interval is the textbook
 ``1.96 √diag(σ² A⁻¹)``; for a sensitivity constant in time (a bias) it is that interval
 widened by √τ_int, τ_int the residual's integrated autocorrelation time — the effective
 sample size of the ΔBIC (:func:`panto_doe.discrepancy.fitting.effective_sample_size`).
@@ -17,8 +18,8 @@ parameter acting at the motion's frequencies is widened by the noise spectrum th
 at zero frequency.
 
 Why not a block bootstrap or a profile likelihood: both refit the model tens to hundreds of
-times, and on a line test every evaluation is a full-model run; this needs 2k evaluations
-for k parameters, a few per cent of a search.
+times, and on a line test every evaluation is a full-model run; this needs 4k evaluations
+for k parameters (:func:`jacobian`), a few per cent of a search.
 
 A parameter is *not identifiable from this record* when its interval contains the value at
 which its term is absent (``ParamSpec.off``: 0, a sensor gain 1; tested for the named
@@ -28,9 +29,8 @@ another fitted parameter *and* its own interval is wide (wider than :data:`NARRO
 its value), or when its interval fills the fit's bounds (a direction the record does not
 fix: a preload beside the force sensor's bias, one constant force). A narrow interval is
 identified whatever its correlations: the marginal interval is the projection of the joint
-confidence region, so a partner's freedom is already in it (the Silverbox record fixes its
-mass and stiffness to ±0.01 % each although they are correlated beyond 0.95); such a
-correlation is reported beside the interval (``correlated_with``), not as a failure.
+confidence region, so a partner's freedom is already in it; such a correlation is reported
+beside the interval (``correlated_with``), not as a failure.
 
 References
 ----------
@@ -52,7 +52,7 @@ from panto_doe.discrepancy.fitting import (
     FitResult,
     Problem,
     evaluate,
-    initial_positive_sequence,
+    initial_positive_lag,
 )
 from panto_doe.units import unit_of
 
@@ -68,13 +68,24 @@ MAX_CORRELATION = 0.95
 #: median 95 % width ≤ 20 % of the value, scripts/interval_coverage.py), i.e. the value
 #: known to ±10 %.
 NARROW_WIDTH = 0.2
-#: Central-difference step as a share of max(scale, |value|): the fit's own step
-#: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps would
-#: differentiate the tabulated simulation's interpolation noise.
+#: First central-difference step as a share of max(scale, |value|): the fit's own step
+#: (fitting.fit, diff_step 1e-3 of the scaled parameter) — smaller steps differentiate the
+#: tabulated simulation's interpolation noise, so a finer one is taken only where this one
+#: does not resolve the cost (:func:`jacobian`).
 RELATIVE_STEP = 1e-3
-#: Bartlett window length as a multiple of the lag where the residual's autocorrelation has
-#: died out (Geyer's initial positive sequence): the window's weights are then ≥ 2/3 over
-#: the correlated lags (an AR(1) of τ_int 19 is under-read by ≈ 4 % in variance).
+#: Each refinement divides the step by this (central differences: the error ∝ step², so a
+#: converged column changes by ≲ 1 % of its own error when refined).
+STEP_REFINEMENT = 10
+#: Two steps agree when their columns differ by at most this share of the finer one's
+#: norm: the interval's width is set by the column, so it is then right to about this share
+#: (a tenth of the coverage target's margin, z 1.96 against 1.64 for 95 % and 90 %).
+RESOLVED_CHANGE = 0.02
+#: Steps tried: the first and up to this many refinements (down to 10⁻⁵ of the scale).
+MAX_REFINEMENTS = 2
+#: Bartlett window length as a multiple of the lag where the correlation has died out
+#: (Geyer's initial positive sequence of the residual's or a score's autocorrelation,
+#: :func:`meat`): the window's weights are then ≥ 2/3 over the correlated lags (an AR(1) of
+#: τ_int 19 is under-read by ≈ 4 % in variance).
 WINDOW_PER_CORRELATION_LAG = 3
 #: An eigenvalue of JᵀJ (scaled parameters) below this share of the largest is a direction
 #: the record does not fix: its sensitivity is under 10⁻⁶ of the largest, the accuracy of
@@ -149,29 +160,67 @@ def _cross(a: np.ndarray, b: np.ndarray, length: int) -> np.ndarray:
 
 def meat(residual: np.ndarray, jac: np.ndarray) -> np.ndarray:
     """B = Σ_{|h|<H} w_h γ̂(h) Σ_t g_t g_{t+h}ᵀ of one channel (weighted residual and
-    Jacobian, samples in rows), with the lag window of :func:`lag_window`."""
+    Jacobian, samples in rows), with the lag window of :func:`lag_window`.
+
+    The window spans the correlation of every parameter's score g_j r: its length is set by
+    the longest of the lags where the initial positive sequences of the residual's
+    autocorrelation and of each score's, γ̂(h) Σ_t g_jt g_j,t+h, end. The residual's alone
+    is too short where both oscillate — an output-error residual of a noisy force filtered
+    by the resonance, a sensitivity at the motion's upper band (the driven mass): their
+    pairs of lags turn negative within half a period while the product keeps its sign.
+    """
     n, k = jac.shape
-    w = lag_window(n, initial_positive_sequence(residual)[1])
     r = residual - np.mean(residual)
-    gamma = _cross(r[:, None], r[:, None], w.size)[:, 0, 0] / n
-    s = _cross(jac, jac, w.size)
+    lags = max(n // 2, 1)
+    gamma = _cross(r[:, None], r[:, None], lags)[:, 0, 0] / n
+    s = _cross(jac, jac, lags)
+    corr = [gamma, *(gamma * s[:, j, j] for j in range(k))]
+    w = lag_window(n, max(initial_positive_lag(c / c[0]) for c in corr if c[0] > 0))
     out = w[0] * gamma[0] * s[0]
     for h in range(1, w.size):
         out = out + w[h] * gamma[h] * (s[h] + s[h].T)
     return out * n / max(n - k, 1)
 
 
+def _column(
+    problem: Problem, spec: ParamSpec, values: dict[str, float], h: float, k: int
+) -> np.ndarray:
+    """Central difference of the residual in ``spec`` over ±``h`` (one-sided at a bound)."""
+    x = values[spec.name]
+    up, down = min(x + h, spec.upper), max(x - h, spec.lower)
+    r_up = evaluate(problem, {**values, spec.name: up}, k).residual
+    r_down = evaluate(problem, {**values, spec.name: down}, k).residual
+    return (r_up - r_down) / max(up - down, 1e-300)
+
+
 def jacobian(problem: Problem, specs: Sequence[ParamSpec], values: dict[str, float]) -> np.ndarray:
     """∂(residual)/∂θ at ``values`` by central differences (one-sided at a bound), the
-    residual that of :func:`evaluate` (sensor bias and drift projected out): n × k."""
+    residual that of :func:`evaluate` (sensor bias and drift projected out): n × k.
+
+    The interval is the local linearisation of the cost, and a secant coarser than the
+    cost's curvature is not its derivative: a free decay that ends resting beside its
+    end-stop kink, where ±:data:`RELATIVE_STEP` of S is ±40 µm and the law rounds the kink
+    over σ̂/5, about 1 µm (:func:`panto_doe.discrepancy.rig_problem.kink_smoothing_m`).
+    Each column is therefore the secant of the largest step that agrees
+    (:data:`RESOLVED_CHANGE`) with the secant of a :data:`STEP_REFINEMENT` times smaller
+    one, trying :data:`RELATIVE_STEP` and up to :data:`MAX_REFINEMENTS` refinements; when
+    no two agree — a cost that is rough at every step tried (stick–slip events, the
+    tabulation's interpolation noise) — the first step's, the fit's own. A column resolved
+    at the first step is what it was without the check. Cost: 4 evaluations per parameter,
+    2 more for each step that does not agree.
+    """
     cols = []
     for spec in specs:
-        x = values[spec.name]
-        h = RELATIVE_STEP * max(spec.scale, abs(x))
-        up, down = min(x + h, spec.upper), max(x - h, spec.lower)
-        r_up = evaluate(problem, {**values, spec.name: up}, len(specs)).residual
-        r_down = evaluate(problem, {**values, spec.name: down}, len(specs)).residual
-        cols.append((r_up - r_down) / max(up - down, 1e-300))
+        h = RELATIVE_STEP * max(spec.scale, abs(values[spec.name]))
+        steps = [_column(problem, spec, values, h, len(specs))]
+        chosen = steps[0]
+        for _ in range(MAX_REFINEMENTS):
+            h /= STEP_REFINEMENT
+            steps.append(_column(problem, spec, values, h, len(specs)))
+            if np.linalg.norm(steps[-2] - steps[-1]) <= RESOLVED_CHANGE * np.linalg.norm(steps[-1]):
+                chosen = steps[-2]
+                break
+        cols.append(chosen)
     return np.column_stack(cols)
 
 
