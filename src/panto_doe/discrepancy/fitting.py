@@ -112,6 +112,10 @@ class Problem:
         self._last: tuple[tuple, np.ndarray] | None = None
         self._layout: tuple[np.ndarray, list[tuple]] | None = None
 
+    def sample_sigma(self) -> np.ndarray:
+        """σ̂ of each sample's channel (``sigma`` spread over the samples)."""
+        return self.sigma[np.searchsorted(np.unique(self.channel), self.channel)]
+
     def output(self, values: dict[str, float]) -> np.ndarray:
         """The record the model predicts: ``predict`` of the base values updated by
         ``values``, seen through the measurement chain (:mod:`.measurement`).
@@ -391,7 +395,7 @@ def _finish(fun, rough, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, flo
 
 def _objective(problem: Problem, names: list[str], scale: np.ndarray, mask: np.ndarray):
     """Residuals in units of σ̂ on ``mask`` as a function of the scaled parameters ``u``."""
-    sig_of = problem.sigma[np.searchsorted(np.unique(problem.channel), problem.channel)]
+    sig_of = problem.sample_sigma()
 
     def fun(u: np.ndarray) -> np.ndarray:
         vals = dict(zip(names, u * scale, strict=True))

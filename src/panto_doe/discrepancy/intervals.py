@@ -212,14 +212,15 @@ def jacobian(problem: Problem, specs: Sequence[ParamSpec], values: dict[str, flo
     cols = []
     for spec in specs:
         h = RELATIVE_STEP * max(spec.scale, abs(values[spec.name]))
-        steps = [_column(problem, spec, values, h, len(specs))]
-        chosen = steps[0]
+        first = coarse = _column(problem, spec, values, h, len(specs))
+        chosen = first
         for _ in range(MAX_REFINEMENTS):
             h /= STEP_REFINEMENT
-            steps.append(_column(problem, spec, values, h, len(specs)))
-            if np.linalg.norm(steps[-2] - steps[-1]) <= RESOLVED_CHANGE * np.linalg.norm(steps[-1]):
-                chosen = steps[-2]
+            fine = _column(problem, spec, values, h, len(specs))
+            if np.linalg.norm(coarse - fine) <= RESOLVED_CHANGE * np.linalg.norm(fine):
+                chosen = coarse
                 break
+            coarse = fine
         cols.append(chosen)
     return np.column_stack(cols)
 
@@ -234,13 +235,14 @@ def covariance(
     direction the record does not fix (:data:`UNFIXED_EIGENVALUE` of A) gives every
     parameter it involves an infinite variance.
     """
-    channels = np.unique(problem.channel)
-    weight = 1.0 / problem.sigma[np.searchsorted(channels, problem.channel)]
+    weight = 1.0 / problem.sample_sigma()
     r, g = residual * weight, jac * weight[:, None] * scale
     lam, vec = np.linalg.eigh(g.T @ g)
     fixed = lam > UNFIXED_EIGENVALUE * max(float(lam[-1]), 1e-300)
     inv = (vec[:, fixed] / lam[fixed]) @ vec[:, fixed].T
-    filling = sum(meat(r[problem.channel == c], g[problem.channel == c]) for c in channels)
+    filling = sum(
+        meat(r[problem.channel == c], g[problem.channel == c]) for c in np.unique(problem.channel)
+    )
     cov = (inv @ filling @ inv) * np.outer(scale, scale)
     unfixed = np.any(np.abs(vec[:, ~fixed]) > UNFIXED_SHARE, axis=1)
     bad = unfixed | ~(np.diag(cov) > 0.0)  # numerically negative: nothing is fixed either

@@ -312,7 +312,7 @@ def _linearised_pair(problem: Problem, a: Candidate, b: Candidate, refit, null_s
     specs = _specs(effs, refit)
     start = _starts(specs, [{**null_start, **a.result.values, **b.result.values}], problem.base)
     at = evaluate(problem, start[1], len(specs))
-    sigma = problem.sigma[np.searchsorted(np.unique(problem.channel), problem.channel)]
+    sigma = problem.sample_sigma()
     weighted = at.residual / sigma
     own_b = {p.name for p in b.effects[0].params}
     jac_a = a.result.jacobian
